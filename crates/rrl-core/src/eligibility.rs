@@ -1,0 +1,100 @@
+//! Eligibility traces (eq. 14-15), discretised exactly over one step.
+//!
+//! `τ de/dt = -e + x` held over one step gives `e ← κ·e + (1-κ)·x` with `κ = exp(-1/τ)`.
+//!
+//! A trace decays geometrically and would spend many steps as an f32 subnormal before
+//! reaching zero; subnormal arithmetic costs about a hundred times a normal operation
+//! on x86, which made a step 25× slower. So a trace whose magnitude falls below
+//! [`TRACE_FLOOR`] (2^-100) is set to exactly 0. It then changes any weight by at most
+//! α·|R'|·2^-100 less than SPEC 1.2's formula would: far below f32 resolution of a
+//! weight of ordinary size. (A deliberate, documented departure; see DEVIATIONS.)
+
+/// Traces (e, e', W̿) smaller in magnitude than this are flushed to 0: 2^-100.
+pub const TRACE_FLOOR: f32 = 7.888_609e-31;
+
+/// `x`, or 0 when `|x| < TRACE_FLOOR`.
+#[inline(always)]
+pub(crate) fn flush(x: f32) -> f32 {
+    if x.abs() < TRACE_FLOOR { 0.0 } else { x }
+}
+
+/// Eq. 14: `e_ij ← κ·e_ij + (1-κ)·I_i·G_j·W_ij` (with the updated W).
+/// Evaluated as `κ·e + ((1-κ)·I_i)·G_j·W_ij`.
+#[inline]
+pub(crate) fn trace_in(e: &mut [f32], w: &[f32], inputs: &[f32], g: &[f32], kappa: f32) {
+    let n_feat = g.len();
+    let one_minus = 1.0 - kappa;
+    for ((e_row, w_row), &x) in e
+        .chunks_exact_mut(n_feat)
+        .zip(w.chunks_exact(n_feat))
+        .zip(inputs)
+    {
+        let c = one_minus * x;
+        for ((eij, &wij), &gj) in e_row.iter_mut().zip(w_row).zip(g) {
+            *eij = flush(kappa * *eij + c * gj * wij);
+        }
+    }
+}
+
+/// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W').
+///
+/// For `k ≠ action` the second term is exactly 0, so the action's column is computed
+/// first (into `tmp`, length n_feat), the whole matrix decays in one contiguous pass,
+/// and the column is written back.
+#[inline]
+pub(crate) fn trace_out(
+    e: &mut [f32],
+    w: &[f32],
+    g: &[f32],
+    action: usize,
+    kappa: f32,
+    tmp: &mut [f32],
+) {
+    let n_act = e.len() / g.len().max(1);
+    let one_minus = 1.0 - kappa;
+    for ((t, &gj), (e_row, w_row)) in tmp
+        .iter_mut()
+        .zip(g)
+        .zip(e.chunks_exact(n_act).zip(w.chunks_exact(n_act)))
+    {
+        *t = flush(kappa * e_row[action] + one_minus * gj * w_row[action]);
+    }
+    for ejk in e.iter_mut() {
+        *ejk = flush(kappa * *ejk);
+    }
+    for (&t, e_row) in tmp.iter().zip(e.chunks_exact_mut(n_act)) {
+        e_row[action] = t;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_step_by_hand() {
+        // 2 inputs × 2 features, κ = 0.5.
+        let mut e = [0.2, 0.0, 0.0, 0.4];
+        trace_in(&mut e, &[0.5, 1.0, 0.5, 0.0], &[1.0, 2.0], &[0.6, 0.0], 0.5);
+        // e00 = 0.1 + 0.5·1·0.6·0.5; e01 = 0 + 0; e10 = 0 + 0.5·2·0.6·0.5; e11 = 0.2
+        assert_eq!(e, [0.1 + 0.15, 0.0, 0.3, 0.2]);
+        let mut e2 = [1.0, 1.0, 0.0, 0.0];
+        trace_out(
+            &mut e2,
+            &[0.5, 0.5, 0.25, 0.75],
+            &[0.8, 0.4],
+            1,
+            0.5,
+            &mut [0.0; 2],
+        );
+        assert_eq!(e2, [0.5, 0.5 + 0.5 * 0.8 * 0.5, 0.0, 0.5 * 0.4 * 0.75]);
+    }
+
+    #[test]
+    fn a_trace_decaying_below_the_floor_becomes_zero() {
+        let mut e = [2.0 * TRACE_FLOOR];
+        trace_in(&mut e, &[0.0], &[1.0], &[0.0], 0.367_879_4);
+        assert_eq!(e, [0.0]);
+        assert_eq!(flush(-TRACE_FLOOR), -TRACE_FLOOR);
+    }
+}

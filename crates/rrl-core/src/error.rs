@@ -1,0 +1,88 @@
+//! The crate's one error type: small, `Copy`, and naming the problem.
+
+use core::fmt;
+
+/// Everything that can go wrong in `rrl-core`. Every variant names what was wrong,
+/// so that a message shown to a user points at the parameter, key or input at fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Error {
+    /// A configuration parameter is outside its allowed range.
+    InvalidParameter {
+        /// The parameter's name as in SPEC 1 (`alpha`, `lambda_`, `neighborhood`, ...).
+        name: &'static str,
+        /// What the parameter must satisfy, e.g. `"in [0, 1]"`.
+        expected: &'static str,
+    },
+    /// The input vector does not have `n_inputs` elements.
+    InputLength {
+        /// `n_inputs` of the network.
+        expected: usize,
+        /// The length that was passed.
+        got: usize,
+    },
+    /// An input element is NaN or infinite.
+    NonFiniteInput {
+        /// Index of the first offending element.
+        index: usize,
+    },
+    /// The reinforcement is NaN or infinite.
+    NonFiniteReward,
+    /// A quantity computed during the step left the finite range (the step was
+    /// refused before it changed any state). Inputs or parameters of extreme
+    /// magnitude cause this; the name says which quantity overflowed.
+    NumericalOverflow {
+        /// `"z"` (net input), `"prediction"` or `"r_internal"`.
+        quantity: &'static str,
+    },
+    /// An array given to `set_state` has the wrong number of elements.
+    StateShape {
+        /// The SPEC 1.1 key (`w_in`, `mask_in`, ...).
+        key: &'static str,
+        /// Number of elements expected.
+        expected: usize,
+        /// Number of elements given.
+        got: usize,
+    },
+    /// An array given to `set_state` breaks an invariant of SPEC 1.1 / 1.2.
+    InvalidState {
+        /// The SPEC 1.1 key.
+        key: &'static str,
+        /// What is wrong, e.g. `"weight off its mask"`.
+        problem: &'static str,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Error::InvalidParameter { name, expected } => {
+                write!(f, "invalid parameter `{name}`: must be {expected}")
+            }
+            Error::InputLength { expected, got } => {
+                write!(
+                    f,
+                    "input vector has {got} elements, expected n_inputs = {expected}"
+                )
+            }
+            Error::NonFiniteInput { index } => {
+                write!(f, "input element {index} is NaN or infinite")
+            }
+            Error::NonFiniteReward => write!(f, "reward is NaN or infinite"),
+            Error::NumericalOverflow { quantity } => write!(
+                f,
+                "`{quantity}` overflowed to a non-finite value; the step was refused \
+                 (inputs or parameters of extreme magnitude)"
+            ),
+            Error::StateShape { key, expected, got } => write!(
+                f,
+                "state key `{key}` has {got} elements, expected {expected}"
+            ),
+            Error::InvalidState { key, problem } => {
+                write!(f, "state key `{key}` is invalid: {problem}")
+            }
+        }
+    }
+}
+
+impl core::error::Error for Error {}

@@ -1,0 +1,64 @@
+//! # rrl-core
+//!
+//! The learning controller of Fagg, Lotspeich, Hoff & Bekey, *Rapid Reinforcement
+//! Learning for Reactive Control Policy Design in Autonomous Robots*: a sparse
+//! projection from sensors to a 1-D field of feature detectors, a local
+//! winner-take-all, votes for actions, eligibility traces, a TD predictor that turns
+//! the teacher's reinforcement R into an internal one R', and weight solidification.
+//!
+//! Every step follows SPEC 1.2 in `f32`; equation numbers are the paper's and appear
+//! in the code where they are implemented (search for `eq. 12`, `B.8`, `A.1`).
+//!
+//! ```
+//! use rrl_core::{Network, NetworkConfig};
+//!
+//! let mut net = Network::new(NetworkConfig::paper(), 0)?;
+//! let inputs = [0.0f32; 22];
+//! let first = net.step(&inputs, None)?.action; // nothing to learn from yet
+//! let report = net.step(&inputs, Some(0.8))?;  // R for `first`
+//! assert!(report.learned && report.action < 6);
+//! # let _ = first;
+//! # Ok::<(), rrl_core::Error>(())
+//! ```
+//!
+//! Features: `std` (default; the crate is `no_std` + `alloc` without it, with the same
+//! arithmetic) and `serde` (serialisation of the configuration and state).
+#![cfg_attr(not(feature = "std"), no_std)]
+
+extern crate alloc;
+
+mod activation;
+mod config;
+mod eligibility;
+mod error;
+mod lwta;
+mod network;
+mod predictor;
+mod projection;
+mod rng;
+mod solidification;
+mod state;
+
+pub use config::NetworkConfig;
+pub use error::Error;
+pub use network::{Network, StepReport};
+pub use rng::NoiseRng;
+pub use state::{NetworkState, SUM_TOLERANCE};
+
+/// Action indices of SPEC 3: `{Left, Straight, Right} × {Forward, Reverse}`.
+pub mod actions {
+    /// Left forward.
+    pub const LF: usize = 0;
+    /// Straight forward.
+    pub const SF: usize = 1;
+    /// Right forward.
+    pub const RF: usize = 2;
+    /// Left reverse.
+    pub const LR: usize = 3;
+    /// Straight reverse.
+    pub const SR: usize = 4;
+    /// Right reverse.
+    pub const RR: usize = 5;
+    /// Short names, indexed by action.
+    pub const NAMES: [&str; 6] = ["LF", "SF", "RF", "LR", "SR", "RR"];
+}

@@ -1,0 +1,178 @@
+//! Local winner-take-all (eq. 2) and contrast enhancement (eq. 3) over the 1-D field.
+//!
+//! Both need, for every unit, the largest activity within a window of reach `r`
+//! around it. [`window_max`] computes all of them in O(n_feat) whatever `r` is
+//! (van Herk / Gil-Werman: block-wise prefix and suffix maxima), so the competition
+//! costs O(n_feat), not O(n_feat·N).
+
+/// Scratch for [`window_max`]: three buffers of `n_feat + 2·r_max` values.
+#[derive(Debug, Clone)]
+pub(crate) struct WindowScratch {
+    padded: alloc::vec::Vec<f32>,
+    prefix: alloc::vec::Vec<f32>,
+    suffix: alloc::vec::Vec<f32>,
+}
+
+impl WindowScratch {
+    pub(crate) fn new(n_feat: usize, r_max: usize) -> Self {
+        let len = n_feat + 2 * r_max;
+        let v = alloc::vec![0.0; len];
+        Self {
+            padded: v.clone(),
+            prefix: v.clone(),
+            suffix: v,
+        }
+    }
+}
+
+/// `out_j = max{ x_m : |m - j| ≤ r, 0 ≤ m < n }` for non-negative `x` (the field does not
+/// wrap; outside it counts as 0, which never exceeds a non-negative activity).
+///
+/// Reaches up to [`SHORT_REACH`] take the maximum of `2r+1` shifted copies (vectorised,
+/// at most 9 passes); longer ones use van Herk / Gil-Werman, three passes whatever `r`.
+/// Either way the cost is bounded by a constant times `n`.
+pub(crate) fn window_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
+    if r <= SHORT_REACH {
+        shifted_max(x, r, s, out)
+    } else {
+        van_herk(x, r, s, out)
+    }
+}
+
+/// Reach up to which [`window_max`] uses shifted copies.
+const SHORT_REACH: usize = 4;
+
+fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
+    let n = x.len();
+    let p = &mut s.padded[..n + 2 * r];
+    p[..r].fill(0.0);
+    p[r..r + n].copy_from_slice(x);
+    p[r + n..].fill(0.0);
+    out.copy_from_slice(&p[..n]);
+    for shift in 1..=2 * r {
+        for (o, &v) in out.iter_mut().zip(&p[shift..shift + n]) {
+            *o = o.max(v);
+        }
+    }
+}
+
+fn van_herk(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
+    let n = x.len();
+    let w = 2 * r + 1;
+    let len = n + 2 * r;
+    let (p, g, h) = (
+        &mut s.padded[..len],
+        &mut s.prefix[..len],
+        &mut s.suffix[..len],
+    );
+    p[..r].fill(0.0);
+    p[r..r + n].copy_from_slice(x);
+    p[r + n..].fill(0.0);
+    // Block-wise running maxima, blocks of w starting at 0 (no division in the loop).
+    for (gb, pb) in g.chunks_mut(w).zip(p.chunks(w)) {
+        let mut m = 0.0f32;
+        for (gi, &pi) in gb.iter_mut().zip(pb) {
+            m = m.max(pi);
+            *gi = m;
+        }
+    }
+    for (hb, pb) in h.chunks_mut(w).zip(p.chunks(w)) {
+        let mut m = 0.0f32;
+        for (hi, &pi) in hb.iter_mut().zip(pb).rev() {
+            m = m.max(pi);
+            *hi = m;
+        }
+    }
+    // The window of unit j is padded[j ..= j + 2r].
+    for (j, o) in out.iter_mut().enumerate() {
+        *o = h[j].max(g[j + 2 * r]);
+    }
+}
+
+/// Eq. 2: `winner_j` iff `F_j > 0` and `F_j ≥ F_m` for every `|m - j| ≤ N` (ties all win).
+/// `local_max` is scratch that receives the window maxima.
+pub(crate) fn winners(
+    f: &[f32],
+    n: usize,
+    s: &mut WindowScratch,
+    local_max: &mut [f32],
+    win: &mut [bool],
+) {
+    window_max(f, n, s, local_max);
+    for ((w, &fj), &mx) in win.iter_mut().zip(f).zip(local_max.iter()) {
+        *w = fj > 0.0 && fj >= mx;
+    }
+}
+
+/// Eq. 3: `G_j = F_j` for a winner; otherwise `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}`
+/// where such an m exists, else 0. `tmp` is scratch of length n_feat.
+pub(crate) fn contrast(
+    f: &[f32],
+    win: &[bool],
+    n_local: usize,
+    gamma: f32,
+    s: &mut WindowScratch,
+    tmp: &mut [f32],
+    g: &mut [f32],
+) {
+    // Winners' activities, zero elsewhere: a non-winner j contributes 0 to its own
+    // window, so the window maximum is the max over winners m ≠ j.
+    for ((gj, &fj), &wj) in g.iter_mut().zip(f).zip(win) {
+        *gj = if wj { fj } else { 0.0 };
+    }
+    window_max(g, n_local, s, tmp);
+    for ((gj, &wj), &mx) in g.iter_mut().zip(win).zip(tmp.iter()) {
+        if !wj {
+            *gj = if mx > 0.0 { gamma * mx } else { 0.0 };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn naive_max(x: &[f32], r: usize, j: usize) -> f32 {
+        let lo = j.saturating_sub(r);
+        let hi = (j + r).min(x.len() - 1);
+        x[lo..=hi].iter().fold(0.0f32, |a, &b| a.max(b))
+    }
+
+    #[test]
+    fn window_max_equals_the_naive_scan() {
+        let x: alloc::vec::Vec<f32> = (0..37).map(|i| ((i * 7919) % 13) as f32).collect();
+        for r in 0..12 {
+            let mut s = WindowScratch::new(x.len(), 12);
+            let mut out = alloc::vec![0.0; x.len()];
+            window_max(&x, r, &mut s, &mut out);
+            for (j, &o) in out.iter().enumerate() {
+                assert_eq!(o, naive_max(&x, r, j), "r={r} j={j}");
+            }
+        }
+    }
+
+    #[test]
+    fn eq2_and_eq3_by_hand() {
+        // N = 2, N' = 1, γ = 0.35.
+        let f = [0.1, 0.5, 0.2, 0.0, 0.0, 0.3, 0.3, 0.0];
+        let mut s = WindowScratch::new(f.len(), 2);
+        let mut tmp = [0.0; 8];
+        let mut win = [false; 8];
+        winners(&f, 2, &mut s, &mut tmp, &mut win);
+        // unit 1 beats 0..3; units 5 and 6 tie and both win; zeros never win.
+        assert_eq!(win, [false, true, false, false, false, true, true, false]);
+        let mut g = [0.0; 8];
+        contrast(&f, &win, 1, 0.35, &mut s, &mut tmp, &mut g);
+        let e = [
+            0.35 * 0.5,
+            0.5,
+            0.35 * 0.5,
+            0.0,
+            0.35 * 0.3,
+            0.3,
+            0.3,
+            0.35 * 0.3,
+        ];
+        assert_eq!(g, e);
+    }
+}

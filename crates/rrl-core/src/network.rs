@@ -1,0 +1,361 @@
+//! The network and its step, in SPEC 1.2's order, readable top to bottom.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::lwta::{self, WindowScratch};
+use crate::rng::NoiseRng;
+use crate::{Error, NetworkConfig, NetworkState};
+use crate::{activation, eligibility, predictor, projection, solidification};
+
+/// What one step computed: the action and every intermediate a user may log.
+/// The slices borrow the network's buffers, so a step allocates nothing.
+#[derive(Debug, Clone, Copy)]
+pub struct StepReport<'a> {
+    /// The chosen action, `0..n_actions` (SPEC 3: 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR).
+    pub action: usize,
+    /// R' of eq. 20; 0 when no learning happened (first step after a reset).
+    pub r_internal: f32,
+    /// P_new = G·W̄ of the new state (B.7), before this step's predictor update.
+    pub prediction: f32,
+    /// Whether W, W', W̄ and R̄ were updated in this step.
+    pub learned: bool,
+    /// Z, the net input with its noise (eq. 1).
+    pub z: &'a [f32],
+    /// F, after the non-linearity (A.1).
+    pub f: &'a [f32],
+    /// The local winners (eq. 2).
+    pub winners: &'a [bool],
+    /// G, after contrast enhancement (eq. 3).
+    pub g: &'a [f32],
+    /// A, the action votes with their noise (eq. 4).
+    pub votes: &'a [f32],
+}
+
+/// Buffers of one step and derived constants; never part of the state.
+#[derive(Debug, Clone)]
+struct Scratch {
+    z: Vec<f32>,
+    f: Vec<f32>,
+    winners: Vec<bool>,
+    g_new: Vec<f32>,
+    votes: Vec<f32>,
+    tmp: Vec<f32>,
+    learn: projection::LearnScratch,
+    window: WindowScratch,
+    /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
+    modulation: Vec<f32>,
+    /// b_j: connections into feature j (eq. 6).
+    fan_in: Vec<u32>,
+    /// b'_j: connections out of feature j (eq. 7).
+    fan_out: Vec<u32>,
+}
+
+impl Scratch {
+    fn new(cfg: &NetworkConfig) -> Self {
+        let n = cfg.n_features;
+        Self {
+            z: vec![0.0; n],
+            f: vec![0.0; n],
+            winners: vec![false; n],
+            g_new: vec![0.0; n],
+            votes: vec![0.0; cfg.n_actions],
+            tmp: vec![0.0; n],
+            learn: projection::LearnScratch::new(n),
+            window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
+            modulation: vec![1.0; n],
+            fan_in: vec![0; n],
+            fan_out: vec![0; n],
+        }
+    }
+
+    /// Recompute what derives from the state: fans and M.
+    fn derive(&mut self, cfg: &NetworkConfig, s: &NetworkState) {
+        let (n_in, n_feat, n_act) = (cfg.n_inputs, cfg.n_features, cfg.n_actions);
+        projection::fan_of(&s.mask_in, n_in, n_feat, true, &mut self.fan_in);
+        projection::fan_of(&s.mask_out, n_feat, n_act, false, &mut self.fan_out);
+        for (m, &r) in self.modulation.iter_mut().zip(&s.solid) {
+            *m = solidification::plasticity(r, cfg.accum_rate);
+        }
+    }
+}
+
+/// The learning controller: configuration, state, generator and step buffers.
+#[derive(Debug, Clone)]
+pub struct Network {
+    config: NetworkConfig,
+    state: NetworkState,
+    rng: NoiseRng,
+    kappa: f32,
+    kappa_out: f32,
+    r_internal: f32,
+    prediction: f32,
+    learned: bool,
+    last_action: usize,
+    scratch: Scratch,
+}
+
+impl Network {
+    /// A new network: random masks (SPEC 1.1) and uniform weights on them (eq. 6-7).
+    pub fn new(config: NetworkConfig, seed: u64) -> Result<Self, Error> {
+        config.validate()?;
+        let mut rng = NoiseRng::seed_from_u64(seed);
+        let (n_in, n_feat, n_act) = (config.n_inputs, config.n_features, config.n_actions);
+        let (mask_in, fan_in) = projection::random_mask(&mut rng, n_in, n_feat, config.p_in, true);
+        let (mask_out, fan_out) =
+            projection::random_mask(&mut rng, n_feat, n_act, config.p_out, false);
+        let w_in = projection::uniform_on_mask(&mask_in, &fan_in, n_feat, true);
+        let w_out = projection::uniform_on_mask(&mask_out, &fan_out, n_act, false);
+        let state = NetworkState::fresh(&config, [w_in, w_out], [mask_in, mask_out]);
+        Ok(Self::assemble(config, state, rng))
+    }
+
+    /// A network around a given state (checked first) and generator.
+    pub fn from_parts(
+        config: NetworkConfig,
+        state: NetworkState,
+        rng: NoiseRng,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        state.validate(&config)?;
+        Ok(Self::assemble(config, state, rng))
+    }
+
+    fn assemble(config: NetworkConfig, state: NetworkState, rng: NoiseRng) -> Self {
+        let mut scratch = Scratch::new(&config);
+        scratch.derive(&config, &state);
+        Self {
+            kappa: config.kappa(),
+            kappa_out: config.kappa_out(),
+            config,
+            state,
+            rng,
+            r_internal: 0.0,
+            prediction: 0.0,
+            learned: false,
+            last_action: 0,
+            scratch,
+        }
+    }
+
+    /// The configuration (never changed by learning).
+    pub fn config(&self) -> &NetworkConfig {
+        &self.config
+    }
+
+    /// The state, under SPEC 1.1's names.
+    pub fn state(&self) -> &NetworkState {
+        &self.state
+    }
+
+    /// Replace the state after checking its shapes and invariants; on error nothing changes.
+    pub fn set_state(&mut self, state: NetworkState) -> Result<(), Error> {
+        state.validate(&self.config)?;
+        self.state = state;
+        self.scratch.derive(&self.config, &self.state);
+        Ok(())
+    }
+
+    /// M_j = exp(-accum_rate·R̄_j) of eq. 23 for every feature: its plasticity, in (0, 1].
+    pub fn plasticity(&self) -> &[f32] {
+        &self.scratch.modulation
+    }
+
+    /// The noise generator (its state travels with checkpoints).
+    pub fn rng(&self) -> &NoiseRng {
+        &self.rng
+    }
+
+    /// Replace the noise generator.
+    pub fn set_rng(&mut self, rng: NoiseRng) {
+        self.rng = rng;
+    }
+
+    /// Start a new episode (SPEC 1.2, `reset_traces`).
+    pub fn reset_traces(&mut self) {
+        self.state.reset_traces();
+    }
+
+    /// One step of SPEC 1.2: `inputs` is I now, `reward` the teacher's R for the action
+    /// of the previous call (`None` means no reinforcement, R = 0; ignored on the first
+    /// step after a reset). On error the state and the generator are unchanged.
+    pub fn step(&mut self, inputs: &[f32], reward: Option<f32>) -> Result<StepReport<'_>, Error> {
+        let reward = reward.unwrap_or(0.0);
+        if !reward.is_finite() {
+            return Err(Error::NonFiniteReward);
+        }
+        let rng_before = self.rng.clone();
+        if let Err(e) = self.step_inner(inputs, reward, true) {
+            self.rng = rng_before;
+            return Err(e);
+        }
+        Ok(self.report())
+    }
+
+    /// Steps 1-6 and 8 only: the action the network would choose for `inputs`, with
+    /// no learning and no change to the state (the generator still advances).
+    pub fn act(&mut self, inputs: &[f32]) -> Result<StepReport<'_>, Error> {
+        let rng_before = self.rng.clone();
+        if let Err(e) = self.step_inner(inputs, 0.0, false) {
+            self.rng = rng_before;
+            return Err(e);
+        }
+        Ok(self.report())
+    }
+
+    fn report(&self) -> StepReport<'_> {
+        let s = &self.scratch;
+        StepReport {
+            action: self.last_action,
+            r_internal: self.r_internal,
+            prediction: self.prediction,
+            learned: self.learned,
+            z: &s.z,
+            f: &s.f,
+            winners: &s.winners,
+            g: &s.g_new,
+            votes: &s.votes,
+        }
+    }
+
+    fn check_inputs(&self, inputs: &[f32]) -> Result<(), Error> {
+        if inputs.len() != self.config.n_inputs {
+            return Err(Error::InputLength {
+                expected: self.config.n_inputs,
+                got: inputs.len(),
+            });
+        }
+        match inputs.iter().position(|x| !x.is_finite()) {
+            Some(index) => Err(Error::NonFiniteInput { index }),
+            None => Ok(()),
+        }
+    }
+
+    /// The step proper. Everything that can fail is checked before the state changes.
+    fn step_inner(&mut self, inputs: &[f32], reward: f32, learn: bool) -> Result<(), Error> {
+        self.check_inputs(inputs)?;
+        let c = self.config;
+        let sc = &mut self.scratch;
+        let st = &mut self.state;
+
+        // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
+        projection::net_input(&st.w_in, inputs, &mut sc.z);
+        for zj in sc.z.iter_mut() {
+            *zj += self.rng.symmetric(c.noise_f);
+        }
+        if sc.z.iter().any(|z| !z.is_finite()) {
+            return Err(Error::NumericalOverflow { quantity: "z" });
+        }
+        // 2-3. Sliding threshold (A.2) and non-linearity (A.1).
+        activation::activate(&sc.z, &st.max_z, &mut sc.f, c.offset, c.scale);
+        // 4. Local winners (eq. 2).
+        lwta::winners(
+            &sc.f,
+            c.neighborhood,
+            &mut sc.window,
+            &mut sc.tmp,
+            &mut sc.winners,
+        );
+        // 5. Contrast enhancement (eq. 3).
+        let (f, win) = (&sc.f, &sc.winners);
+        lwta::contrast(
+            f,
+            win,
+            c.local_neighborhood,
+            c.gamma,
+            &mut sc.window,
+            &mut sc.tmp,
+            &mut sc.g_new,
+        );
+        // 6. Prediction of the new state (B.7), under the W̄ of before this step.
+        let p_new = predictor::predict(&sc.g_new, &st.pred_w);
+        if !p_new.is_finite() {
+            return Err(Error::NumericalOverflow {
+                quantity: "prediction",
+            });
+        }
+        self.prediction = p_new;
+
+        // 7. Learning, only when a previous step exists.
+        self.learned = learn && st.has_prev;
+        self.r_internal = 0.0;
+        if self.learned {
+            // 7.1 Internal reinforcement (eq. 20).
+            let r = predictor::internal_reinforcement(reward, c.lambda, p_new, st.p);
+            if !r.is_finite() {
+                return Err(Error::NumericalOverflow {
+                    quantity: "r_internal",
+                });
+            }
+            self.r_internal = r;
+            // 7.2 Predictor (B.5).
+            predictor::learn(&mut st.pred_w, &st.pred_trace, c.mu, r);
+            // 7.3 Solidification (eq. 21-23), over the previous step's G.
+            solidification::accumulate(&mut st.solid, &mut sc.modulation, &st.g, r, c.accum_rate);
+            // 7.4 Input weights (eq. 24, 12).
+            let m = &sc.modulation;
+            projection::learn_in(
+                &mut st.w_in,
+                &st.elig_in,
+                &st.mask_in,
+                &sc.fan_in,
+                m,
+                c.alpha * r,
+                &mut sc.learn,
+            );
+            // 7.5 Output weights (eq. 25, 13).
+            let n_act = c.n_actions;
+            projection::learn_out(
+                &mut st.w_out,
+                &st.elig_out,
+                &st.mask_out,
+                &sc.fan_out,
+                m,
+                c.alpha_out * r,
+                n_act,
+            );
+        }
+
+        // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.
+        projection::votes(&st.w_out, &sc.g_new, &mut sc.votes);
+        for a in sc.votes.iter_mut() {
+            *a += self.rng.symmetric(c.noise_a);
+        }
+        let action = argmax(&sc.votes);
+        self.last_action = action;
+        if !learn {
+            return Ok(());
+        }
+
+        // 9. Eligibility (eq. 14-15) with the updated weights.
+        eligibility::trace_in(&mut st.elig_in, &st.w_in, inputs, &sc.g_new, self.kappa);
+        eligibility::trace_out(
+            &mut st.elig_out,
+            &st.w_out,
+            &sc.g_new,
+            action,
+            self.kappa_out,
+            &mut sc.tmp,
+        );
+        // 10. Predictor trace (B.8).
+        predictor::trace(&mut st.pred_trace, &sc.g_new, c.upsilon);
+        // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.
+        st.p = predictor::predict(&sc.g_new, &st.pred_w);
+        st.g.copy_from_slice(&sc.g_new);
+        st.has_prev = true;
+        st.action = action as i32;
+        activation::raise_threshold(&mut st.max_z, &sc.z);
+        Ok(())
+    }
+}
+
+/// Eq. 5: the index of the largest vote, the lowest on a tie.
+fn argmax(a: &[f32]) -> usize {
+    let mut best = 0;
+    for (k, &v) in a.iter().enumerate().skip(1) {
+        if v > a[best] {
+            best = k;
+        }
+    }
+    best
+}

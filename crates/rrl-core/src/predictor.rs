@@ -1,0 +1,57 @@
+//! The reinforcement predictor: a linear TD(υ) learner on G (Appendix B, eq. 18-20).
+
+/// B.7: `P(x) = G·W̄`, summed in feature order; silent features add exactly nothing.
+#[inline]
+pub(crate) fn predict(g: &[f32], pred_w: &[f32]) -> f32 {
+    let mut p = 0.0f32;
+    for (&gj, &wj) in g.iter().zip(pred_w) {
+        if gj != 0.0 {
+            p += gj * wj;
+        }
+    }
+    p
+}
+
+/// Eq. 20: the internal reinforcement `R' = R + λ·P_new - p`.
+#[inline]
+pub(crate) fn internal_reinforcement(reward: f32, lambda: f32, p_new: f32, p_prev: f32) -> f32 {
+    reward + lambda * p_new - p_prev
+}
+
+/// B.5: `W̄ ← W̄ + μ·R'·W̿` (evaluated as `W̄ + (μ·R')·W̿`).
+#[inline]
+pub(crate) fn learn(pred_w: &mut [f32], pred_trace: &[f32], mu: f32, r_internal: f32) {
+    let mu_r = mu * r_internal;
+    for (w, &t) in pred_w.iter_mut().zip(pred_trace) {
+        *w += mu_r * t;
+    }
+}
+
+/// B.8: `W̿ ← G + υ·W̿`, flushed to 0 below [`crate::eligibility::TRACE_FLOOR`]
+/// like the other traces.
+#[inline]
+pub(crate) fn trace(pred_trace: &mut [f32], g: &[f32], upsilon: f32) {
+    for (t, &gj) in pred_trace.iter_mut().zip(g) {
+        *t = crate::eligibility::flush(gj + upsilon * *t);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn td_step_by_hand() {
+        let g = [0.5, 0.0, 1.0];
+        let mut w = [0.2, 9.0, -0.4];
+        assert_eq!(predict(&g, &w), 0.5 * 0.2 + 1.0 * -0.4);
+        // R' = 0.8 + 0.85·(-0.3) - 0.1 = 0.445
+        let r = internal_reinforcement(0.8, 0.85, -0.3, 0.1);
+        assert!((r - 0.445).abs() < 1e-6);
+        learn(&mut w, &[1.0, 0.0, 2.0], 0.01, 0.5);
+        assert_eq!(w, [0.2 + 0.005, 9.0, -0.4 + 0.01]);
+        let mut t = [1.0, 2.0, 0.0];
+        trace(&mut t, &g, 0.5);
+        assert_eq!(t, [1.0, 1.0, 1.0]);
+    }
+}

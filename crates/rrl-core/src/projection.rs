@@ -1,0 +1,239 @@
+//! The two sparse projections, W (inputs → features) and W' (features → actions):
+//! initialisation (eq. 6-7), the forward products (eq. 1, eq. 4), and the
+//! normalised Hebbian update (eq. 24-25 followed by eq. 12-13).
+//!
+//! Storage is dense and masked: W is `[n_in, n_feat]` row-major and W' is
+//! `[n_feat, n_act]` row-major, with zeros off the mask. Every loop runs along the
+//! contiguous feature axis of W, so it vectorises without reordering any sum (each
+//! `Z_j` and each column sum is accumulated in input order, as a scalar loop would),
+//! which keeps results bit-identical across builds.
+//!
+//! Normalisation (eq. 12-13) multiplies by the reciprocal of the sum: one division per
+//! column instead of one per synapse, within 1 ulp of a division; a weight that falls
+//! below 2^-100 is flushed to 0 like the traces (see `eligibility`). At the paper's 35% density this
+//! beats an index-chasing sparse layout; see BENCHMARKS.md.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::eligibility::flush;
+use crate::rng::NoiseRng;
+
+/// A random mask of `rows × cols` where each entry is set with probability `p`, and
+/// each *group* (column when `per_column`, else row) left empty gets one entry drawn
+/// uniformly. Returns the mask and each group's fan (b_j of eq. 6, b'_j of eq. 7).
+pub(crate) fn random_mask(
+    rng: &mut NoiseRng,
+    rows: usize,
+    cols: usize,
+    p: f32,
+    per_column: bool,
+) -> (Vec<bool>, Vec<u32>) {
+    let mut mask = vec![false; rows * cols];
+    for m in mask.iter_mut() {
+        *m = rng.bernoulli(p);
+    }
+    let groups = if per_column { cols } else { rows };
+    let len = if per_column { rows } else { cols };
+    let at = |g: usize, t: usize| {
+        if per_column {
+            t * cols + g
+        } else {
+            g * cols + t
+        }
+    };
+    let mut fan = vec![0u32; groups];
+    for (g, b) in fan.iter_mut().enumerate() {
+        *b = (0..len).filter(|&t| mask[at(g, t)]).count() as u32;
+        if *b == 0 {
+            mask[at(g, rng.index(len))] = true;
+            *b = 1;
+        }
+    }
+    (mask, fan)
+}
+
+/// Fan of each column (`per_column`) or row of a mask; used when a state is loaded.
+pub(crate) fn fan_of(mask: &[bool], rows: usize, cols: usize, per_column: bool, fan: &mut [u32]) {
+    fan.fill(0);
+    for r in 0..rows {
+        for c in 0..cols {
+            if mask[r * cols + c] {
+                fan[if per_column { c } else { r }] += 1;
+            }
+        }
+    }
+}
+
+/// W_ij = 1/b_j on the mask, 0 elsewhere (eq. 6; eq. 7 with rows for W').
+pub(crate) fn uniform_on_mask(
+    mask: &[bool],
+    fan: &[u32],
+    cols: usize,
+    per_column: bool,
+) -> Vec<f32> {
+    mask.iter()
+        .enumerate()
+        .map(|(idx, &on)| {
+            let g = if per_column { idx % cols } else { idx / cols };
+            if on { 1.0 / fan[g] as f32 } else { 0.0 }
+        })
+        .collect()
+}
+
+/// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
+#[inline]
+pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
+    z.fill(0.0);
+    let n_feat = z.len();
+    for (row, &x) in w_in.chunks_exact(n_feat).zip(inputs) {
+        for (zj, &w) in z.iter_mut().zip(row) {
+            *zj += w * x;
+        }
+    }
+}
+
+/// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order. Silent
+/// features (G_j = 0) add exactly nothing and are skipped.
+#[inline]
+pub(crate) fn votes(w_out: &[f32], g: &[f32], a: &mut [f32]) {
+    a.fill(0.0);
+    let n_act = a.len();
+    for (row, &gj) in w_out.chunks_exact(n_act).zip(g) {
+        if gj != 0.0 {
+            for (ak, &w) in a.iter_mut().zip(row) {
+                *ak += w * gj;
+            }
+        }
+    }
+}
+
+/// Per-feature scratch of [`learn_in`] and [`learn_out`].
+#[derive(Debug, Clone)]
+pub(crate) struct LearnScratch {
+    /// a_j = (α·R')·M_j.
+    rate: Vec<f32>,
+    /// The |e| below which a_j·e would be an f32 subnormal.
+    cut: Vec<f32>,
+    /// Column sums of W, then their inverses.
+    colsum: Vec<f32>,
+}
+
+impl LearnScratch {
+    pub(crate) fn new(n_feat: usize) -> Self {
+        Self {
+            rate: vec![0.0; n_feat],
+            cut: vec![0.0; n_feat],
+            colsum: vec![0.0; n_feat],
+        }
+    }
+
+    fn prepare(&mut self, m: &[f32], alpha_r: f32) {
+        for ((a, c), &mj) in self.rate.iter_mut().zip(self.cut.iter_mut()).zip(m) {
+            *a = alpha_r * mj;
+            *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
+        }
+    }
+}
+
+/// The smallest normal f32, 2^-126.
+const SUBNORMAL: f32 = f32::MIN_POSITIVE;
+
+/// `e`, or 0 when `|a·e|` would be below 2^-126 (`cut = 2^-126/|a|`).
+///
+/// Such a product cannot change a stored weight: weights are 0 or at least 2^-100
+/// (see `flush`), and adding less than 2^-126 to a weight of 2^-100 or more rounds back
+/// to it, while a product added to 0 stays below the flush level. Masking the factor
+/// before the multiply keeps subnormals (slow on x86) out of the loop without
+/// changing any result.
+#[inline(always)]
+fn significant(e: f32, cut: f32) -> f32 {
+    if e.abs() < cut { 0.0 } else { e }
+}
+
+/// Eq. 24 then eq. 12 on W: `W_ij ← max(0, W_ij + α·R'·e_ij·M_j)`, then each column
+/// divided by its sum; a column summing to 0 is reset to `1/b_j` on its mask.
+/// The product is evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
+pub(crate) fn learn_in(
+    w: &mut [f32],
+    e: &[f32],
+    mask: &[bool],
+    fan: &[u32],
+    m: &[f32],
+    alpha_r: f32,
+    sc: &mut LearnScratch,
+) {
+    let n_feat = sc.colsum.len();
+    sc.prepare(m, alpha_r);
+    sc.colsum.fill(0.0);
+    for (w_row, e_row) in w.chunks_exact_mut(n_feat).zip(e.chunks_exact(n_feat)) {
+        let cols = sc.rate.iter().zip(&sc.cut).zip(sc.colsum.iter_mut());
+        for ((wij, &eij), ((&aj, &cj), s)) in w_row.iter_mut().zip(e_row).zip(cols) {
+            *wij = (*wij + aj * significant(eij, cj)).max(0.0); // eq. 24
+            *s += *wij;
+        }
+    }
+    // Eq. 12: one division per column, then a multiply per synapse.
+    let mut reset = false;
+    for s in sc.colsum.iter_mut() {
+        reset |= *s == 0.0;
+        *s = if *s == 0.0 { 0.0 } else { 1.0 / *s };
+    }
+    for w_row in w.chunks_exact_mut(n_feat) {
+        for (wij, &inv) in w_row.iter_mut().zip(sc.colsum.iter()) {
+            *wij = flush(*wij * inv);
+        }
+    }
+    if reset {
+        reset_empty(w, mask, fan, &sc.colsum, n_feat);
+    }
+}
+
+/// A column of W whose sum was 0 (its inverse was stored as 0) gets `1/b_j` on its mask.
+#[cold]
+fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: usize) {
+    for (w_row, m_row) in w.chunks_exact_mut(n_feat).zip(mask.chunks_exact(n_feat)) {
+        for (((wij, &on), &s), &b) in w_row.iter_mut().zip(m_row).zip(inv).zip(fan) {
+            if s == 0.0 && on {
+                *wij = 1.0 / b as f32;
+            }
+        }
+    }
+}
+
+/// Eq. 25 then eq. 13 on W': `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row
+/// divided by its sum; a row summing to 0 is reset to `1/b'_j` on its mask. The product
+/// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`].
+pub(crate) fn learn_out(
+    w: &mut [f32],
+    e: &[f32],
+    mask: &[bool],
+    fan: &[u32],
+    m: &[f32],
+    alpha_r: f32,
+    n_act: usize,
+) {
+    let rows = w
+        .chunks_exact_mut(n_act)
+        .zip(e.chunks_exact(n_act))
+        .zip(mask.chunks_exact(n_act));
+    for (((w_row, e_row), m_row), (&mj, &b)) in rows.zip(m.iter().zip(fan)) {
+        let mut sum = 0.0f32;
+        let aj = alpha_r * mj;
+        let cut = SUBNORMAL / aj.abs();
+        for (wjk, &ejk) in w_row.iter_mut().zip(e_row) {
+            *wjk = (*wjk + aj * significant(ejk, cut)).max(0.0); // eq. 25
+            sum += *wjk;
+        }
+        if sum == 0.0 {
+            for (wjk, &on) in w_row.iter_mut().zip(m_row) {
+                *wjk = if on { 1.0 / b as f32 } else { 0.0 };
+            }
+        } else {
+            let inv = 1.0 / sum;
+            for wjk in w_row.iter_mut() {
+                *wjk = flush(*wjk * inv);
+            }
+        }
+    }
+}

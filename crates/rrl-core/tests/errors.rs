@@ -1,0 +1,162 @@
+//! Bad input gets a typed error naming the problem, and leaves the network unchanged.
+
+use rrl_core::{Error, Network, NetworkConfig};
+
+fn net() -> Network {
+    Network::new(NetworkConfig::paper(), 0).unwrap()
+}
+
+#[test]
+fn wrong_length_nan_and_infinite_inputs_and_rewards_are_refused() {
+    let mut n = net();
+    let good = [0.5f32; 22];
+    n.step(&good, None).unwrap();
+    let before = (n.state().clone(), n.rng().clone());
+    let mut nan = good;
+    nan[7] = f32::NAN;
+    let mut inf = good;
+    inf[3] = f32::NEG_INFINITY;
+    let cases: [(&[f32], Option<f32>, Error); 5] = [
+        (
+            &good[..21],
+            None,
+            Error::InputLength {
+                expected: 22,
+                got: 21,
+            },
+        ),
+        (
+            &[0.0; 23],
+            None,
+            Error::InputLength {
+                expected: 22,
+                got: 23,
+            },
+        ),
+        (&nan, None, Error::NonFiniteInput { index: 7 }),
+        (&inf, Some(0.8), Error::NonFiniteInput { index: 3 }),
+        (&good, Some(f32::NAN), Error::NonFiniteReward),
+    ];
+    for (x, r, want) in cases {
+        assert_eq!(n.step(x, r).unwrap_err(), want);
+        assert_eq!(
+            (n.state().clone(), n.rng().clone()),
+            before,
+            "state changed after {want}"
+        );
+    }
+    assert_eq!(n.act(&nan).unwrap_err(), Error::NonFiniteInput { index: 7 });
+}
+
+#[test]
+fn overflowing_inputs_are_refused_before_any_change() {
+    let mut n = net();
+    let huge = [f32::MAX; 22];
+    let before = n.state().clone();
+    assert_eq!(
+        n.step(&huge, None).unwrap_err(),
+        Error::NumericalOverflow { quantity: "z" }
+    );
+    assert_eq!(n.state(), &before);
+}
+
+#[test]
+fn errors_name_the_parameter_in_their_message() {
+    let c = NetworkConfig {
+        gamma: 2.0,
+        ..NetworkConfig::paper()
+    };
+    let e = Network::new(c, 0).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid parameter `gamma`: must be in [0, 1]"
+    );
+    let c = NetworkConfig {
+        neighborhood: 300,
+        ..NetworkConfig::paper()
+    };
+    assert!(
+        Network::new(c, 0)
+            .unwrap_err()
+            .to_string()
+            .contains("`neighborhood`")
+    );
+}
+
+#[test]
+fn set_state_rejects_inconsistent_states_and_names_the_key() {
+    let mut n = net();
+    let good = n.state().clone();
+    let mut s = good.clone();
+    s.w_in.pop();
+    assert_eq!(
+        n.set_state(s).unwrap_err(),
+        Error::StateShape {
+            key: "w_in",
+            expected: 5500,
+            got: 5499
+        }
+    );
+    let mut s = good.clone();
+    let off = s.mask_in.iter().position(|&m| !m).unwrap();
+    s.w_in[off] = 0.1;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "w_in", .. })
+    ));
+    let mut s = good.clone();
+    s.w_out[0] += 0.5;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "w_out", .. })
+    ));
+    let mut s = good.clone();
+    for j in 0..22 {
+        s.mask_in[j * 250] = false;
+        s.w_in[j * 250] = 0.0;
+    }
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "mask_in", .. })
+    ));
+    let mut s = good.clone();
+    s.action = 6;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "action", .. })
+    ));
+    let mut s = good.clone();
+    s.pred_w[3] = f32::INFINITY;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "pred_w", .. })
+    ));
+    assert_eq!(n.state(), &good, "a refused set_state changed the state");
+    n.set_state(good.clone()).unwrap();
+}
+
+#[test]
+fn reset_traces_keeps_weights_and_clears_traces() {
+    let mut n = net();
+    for t in 0..20 {
+        n.step(&[(t % 3) as f32 * 0.4; 22], Some(0.8)).unwrap();
+    }
+    let w = n.state().w_in.clone();
+    let solid = n.state().solid.clone();
+    n.reset_traces();
+    let s = n.state();
+    assert!(
+        s.elig_in
+            .iter()
+            .chain(&s.elig_out)
+            .chain(&s.pred_trace)
+            .chain(&s.g)
+            .all(|&x| x == 0.0)
+    );
+    assert!(!s.has_prev && s.p == 0.0);
+    assert_eq!((&s.w_in, &s.solid), (&w, &solid));
+    assert!(
+        !n.step(&[0.1; 22], Some(-1.0)).unwrap().learned,
+        "no learning right after a reset"
+    );
+}
