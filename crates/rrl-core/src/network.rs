@@ -92,6 +92,8 @@ pub struct Network {
     prediction: f32,
     learned: bool,
     last_action: usize,
+    /// Whether the step buffers hold a step's results (false until the first step).
+    reported: bool,
     scratch: Scratch,
 }
 
@@ -134,6 +136,7 @@ impl Network {
             prediction: 0.0,
             learned: false,
             last_action: 0,
+            reported: false,
             scratch,
         }
     }
@@ -184,9 +187,11 @@ impl Network {
         if !reward.is_finite() {
             return Err(Error::NonFiniteReward);
         }
+        self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
         if let Err(e) = self.step_inner(inputs, reward, true) {
             self.rng = rng_before;
+            self.reported = false; // the step buffers may hold a partial step
             return Err(e);
         }
         Ok(self.report())
@@ -195,12 +200,19 @@ impl Network {
     /// Steps 1-6 and 8 only: the action the network would choose for `inputs`, with
     /// no learning and no change to the state (the generator still advances).
     pub fn act(&mut self, inputs: &[f32]) -> Result<StepReport<'_>, Error> {
+        self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
         if let Err(e) = self.step_inner(inputs, 0.0, false) {
             self.rng = rng_before;
+            self.reported = false; // the step buffers may hold a partial step
             return Err(e);
         }
         Ok(self.report())
+    }
+
+    /// The breakdown of the last successful `step` or `act`, or `None` before the first.
+    pub fn last_report(&self) -> Option<StepReport<'_>> {
+        self.reported.then(|| self.report())
     }
 
     fn report(&self) -> StepReport<'_> {
@@ -231,9 +243,9 @@ impl Network {
         }
     }
 
-    /// The step proper. Everything that can fail is checked before the state changes.
+    /// The step proper, on checked inputs. Everything that can fail is checked before
+    /// the state changes.
     fn step_inner(&mut self, inputs: &[f32], reward: f32, learn: bool) -> Result<(), Error> {
-        self.check_inputs(inputs)?;
         let c = self.config;
         let sc = &mut self.scratch;
         let st = &mut self.state;
@@ -323,6 +335,7 @@ impl Network {
         }
         let action = argmax(&sc.votes);
         self.last_action = action;
+        self.reported = true;
         if !learn {
             return Ok(());
         }

@@ -1,0 +1,139 @@
+//! `NetworkConfig` across the boundary: keyword arguments ↔ `rrl_core::NetworkConfig`.
+//!
+//! The Python class `rrl.NetworkConfig` (python/rrl/config.py) documents every field;
+//! this module only parses and validates, so that the Rust defaults stay the one
+//! source of truth (`paper_config()`).
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrl_core::NetworkConfig;
+
+use crate::error::{IntoPyResult, Kind, raise};
+
+/// Names of the float parameters, as Python spells them, with a setter each.
+type FloatField = (&'static str, fn(&mut NetworkConfig) -> &mut f32);
+
+const FLOATS: [FloatField; 15] = [
+    ("gamma", |c| &mut c.gamma),
+    ("p_in", |c| &mut c.p_in),
+    ("p_out", |c| &mut c.p_out),
+    ("noise_f", |c| &mut c.noise_f),
+    ("noise_a", |c| &mut c.noise_a),
+    ("scale", |c| &mut c.scale),
+    ("offset", |c| &mut c.offset),
+    ("alpha", |c| &mut c.alpha),
+    ("alpha_out", |c| &mut c.alpha_out),
+    ("tau", |c| &mut c.tau),
+    ("tau_out", |c| &mut c.tau_out),
+    ("lambda_", |c| &mut c.lambda),
+    ("mu", |c| &mut c.mu),
+    ("upsilon", |c| &mut c.upsilon),
+    ("accum_rate", |c| &mut c.accum_rate),
+];
+
+type SizeField = (&'static str, fn(&mut NetworkConfig) -> &mut usize);
+
+const SIZES: [SizeField; 5] = [
+    ("n_inputs", |c| &mut c.n_inputs),
+    ("n_features", |c| &mut c.n_features),
+    ("n_actions", |c| &mut c.n_actions),
+    ("neighborhood", |c| &mut c.neighborhood),
+    ("local_neighborhood", |c| &mut c.local_neighborhood),
+];
+
+/// Every parameter name Python accepts, sizes first.
+pub fn names() -> Vec<&'static str> {
+    SIZES
+        .iter()
+        .map(|f| f.0)
+        .chain(FLOATS.iter().map(|f| f.0))
+        .collect()
+}
+
+/// Apply keyword arguments over `base`, then validate. Unknown names, wrong types and
+/// out-of-range values raise `InvalidConfig` naming the parameter.
+pub fn from_kwargs(
+    py: Python<'_>,
+    mut base: NetworkConfig,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<NetworkConfig> {
+    if let Some(kw) = kwargs {
+        for (key, value) in kw.iter() {
+            let key: String = key.extract()?;
+            set(py, &mut base, &key, &value)?;
+        }
+    }
+    base.validate().py()?;
+    Ok(base)
+}
+
+fn set(py: Python<'_>, c: &mut NetworkConfig, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    let bad = |what: &str| {
+        raise(
+            py,
+            Kind::InvalidConfig,
+            format!("invalid parameter `{key}`: {what}"),
+        )
+    };
+    if let Some((_, field)) = FLOATS.iter().find(|f| f.0 == key) {
+        if value.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(bad("expected a number, got a bool"));
+        }
+        let x: f64 = value.extract().map_err(|_| bad("expected a number"))?;
+        *field(c) = x as f32;
+        return Ok(());
+    }
+    if let Some((_, field)) = SIZES.iter().find(|f| f.0 == key) {
+        if value.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(bad("expected an integer, got a bool"));
+        }
+        let n: i64 = value.extract().map_err(|_| bad("expected an integer"))?;
+        *field(c) = usize::try_from(n).map_err(|_| bad("must be >= 0"))?;
+        return Ok(());
+    }
+    Err(raise(
+        py,
+        Kind::InvalidConfig,
+        format!(
+            "unknown parameter `{key}`; expected one of: {}",
+            names().join(", ")
+        ),
+    ))
+}
+
+/// The configuration as a dict of Python names → values.
+pub fn to_dict<'py>(py: Python<'py>, c: &NetworkConfig) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let mut c = *c;
+    for (name, field) in SIZES {
+        d.set_item(name, *field(&mut c))?;
+    }
+    for (name, field) in FLOATS {
+        // f32 → f64 exactly, so the dict round-trips bit for bit.
+        d.set_item(name, f64::from(*field(&mut c)))?;
+    }
+    Ok(d)
+}
+
+/// `paper_config() -> dict`: Appendix D's parameters, the defaults of `rrl.NetworkConfig`.
+#[pyfunction]
+pub fn paper_config(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    to_dict(py, &NetworkConfig::paper())
+}
+
+/// `validate_config(**params) -> dict`: the resolved, validated configuration.
+#[pyfunction]
+#[pyo3(signature = (**params))]
+pub fn validate_config<'py>(
+    py: Python<'py>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let c = from_kwargs(py, NetworkConfig::paper(), params)?;
+    to_dict(py, &c)
+}
+
+/// Register the configuration helpers.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(paper_config, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_config, m)?)
+}

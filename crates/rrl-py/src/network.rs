@@ -1,0 +1,215 @@
+//! `rrl.Network`: the learning controller, one step at a time.
+
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rrl_core::{Network, NetworkConfig};
+
+use crate::config;
+use crate::error::{IntoPyResult, Kind, raise};
+use crate::state;
+
+/// The learning controller of SPEC 1: `Network(n_inputs=22, n_features=250,
+/// n_actions=6, seed=0, **params)`, params named as in SPEC 1 (`alpha`, `lambda_`, ...).
+#[pyclass(module = "rrl._rrl", name = "Network")]
+pub struct PyNetwork {
+    inner: Network,
+    seed: u64,
+    /// Conversion buffer for inputs that are not contiguous float32 arrays.
+    buf: Vec<f32>,
+}
+
+impl PyNetwork {
+    fn with_inputs<R>(
+        &mut self,
+        py: Python<'_>,
+        inputs: &Bound<'_, PyAny>,
+        f: impl FnOnce(&mut Network, &[f32]) -> PyResult<R>,
+    ) -> PyResult<R> {
+        if let Ok(arr) = inputs.cast::<PyArray1<f32>>() {
+            let ro = arr.try_readonly()?;
+            if let Ok(slice) = ro.as_slice() {
+                return f(&mut self.inner, slice); // no copy
+            }
+        }
+        self.buf.clear();
+        if let Ok(arr) = inputs.cast::<PyUntypedArray>() {
+            if arr.ndim() != 1 {
+                let msg = format!("inputs must be 1-D, got shape {:?}", arr.shape());
+                return Err(raise(py, Kind::ShapeMismatch, msg));
+            }
+            let as_f32 = inputs.call_method1("astype", ("float32",))?;
+            let arr = as_f32.cast::<PyArray1<f32>>()?.try_readonly()?;
+            self.buf.extend(arr.as_array().iter());
+        } else {
+            let xs: Vec<f64> = inputs.extract().map_err(|_| {
+                raise(
+                    py,
+                    Kind::InvalidInput,
+                    "inputs must be a 1-D sequence of numbers".to_string(),
+                )
+            })?;
+            self.buf.extend(xs.iter().map(|&x| x as f32));
+        }
+        let buf = core::mem::take(&mut self.buf);
+        let out = f(&mut self.inner, &buf);
+        self.buf = buf;
+        out
+    }
+}
+
+#[pymethods]
+impl PyNetwork {
+    #[new]
+    #[pyo3(signature = (n_inputs=22, n_features=250, n_actions=6, seed=0, **params))]
+    fn new(
+        py: Python<'_>,
+        n_inputs: usize,
+        n_features: usize,
+        n_actions: usize,
+        seed: u64,
+        params: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let base = NetworkConfig::with_sizes(n_inputs, n_features, n_actions);
+        let cfg = config::from_kwargs(py, base, params)?;
+        let inner = Network::new(cfg, seed).py()?;
+        Ok(Self {
+            inner,
+            seed,
+            buf: Vec::with_capacity(n_inputs),
+        })
+    }
+
+    /// One step of SPEC 1.2. `inputs`: the input vector now (float32 arrays are used
+    /// without a copy); `reward`: the teacher's R for the previous action (None = 0).
+    /// Returns the action, 0..n_actions.
+    #[pyo3(signature = (inputs, reward=None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        inputs: &Bound<'_, PyAny>,
+        reward: Option<f64>,
+    ) -> PyResult<usize> {
+        let reward = reward.map(|r| r as f32);
+        self.with_inputs(py, inputs, |net, x| Ok(net.step(x, reward).py()?.action))
+    }
+
+    /// The action the network would choose, without learning (steps 1-6 and 8).
+    fn act(&mut self, py: Python<'_>, inputs: &Bound<'_, PyAny>) -> PyResult<usize> {
+        self.with_inputs(py, inputs, |net, x| Ok(net.act(x).py()?.action))
+    }
+
+    /// The breakdown of the last step: `z, f, winners, g, votes` (arrays),
+    /// `r_internal, prediction` (float) and `action` (int).
+    fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let Some(r) = self.inner.last_report() else {
+            return Err(raise(
+                py,
+                Kind::Base,
+                "no step has been taken yet".to_string(),
+            ));
+        };
+        let d = PyDict::new(py);
+        d.set_item("z", PyArray1::from_slice(py, r.z))?;
+        d.set_item("f", PyArray1::from_slice(py, r.f))?;
+        d.set_item("winners", PyArray1::from_slice(py, r.winners))?;
+        d.set_item("g", PyArray1::from_slice(py, r.g))?;
+        d.set_item("votes", PyArray1::from_slice(py, r.votes))?;
+        d.set_item("r_internal", f64::from(r.r_internal))?;
+        d.set_item("prediction", f64::from(r.prediction))?;
+        d.set_item("action", r.action)?;
+        Ok(d)
+    }
+
+    /// SPEC 1.1's state: a dict of numpy arrays (copies).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        state::to_dict(py, self.inner.state(), self.inner.config())
+    }
+
+    /// Replace the state; shapes, dtypes and invariants are checked first, and a
+    /// `ValueError` subclass names the offending key. On error nothing changes.
+    fn set_state(&mut self, py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let s = state::from_dict(py, state, self.inner.config())?;
+        self.inner.set_state(s).py()
+    }
+
+    /// Start a new episode: traces, `g` and `p` to 0, `has_prev` false; weights stay.
+    fn reset_traces(&mut self) {
+        self.inner.reset_traces();
+    }
+
+    /// M_j of eq. 23 for every feature, in (0, 1].
+    fn plasticity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, self.inner.plasticity())
+    }
+
+    /// The resolved configuration, as a dict of SPEC names.
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        config::to_dict(py, self.inner.config())
+    }
+
+    /// The seed the network was built with.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Number of inputs.
+    #[getter]
+    fn n_inputs(&self) -> usize {
+        self.inner.config().n_inputs
+    }
+
+    /// Number of feature detectors.
+    #[getter]
+    fn n_features(&self) -> usize {
+        self.inner.config().n_features
+    }
+
+    /// Number of actions.
+    #[getter]
+    fn n_actions(&self) -> usize {
+        self.inner.config().n_actions
+    }
+
+    /// An independent copy (same state and generator: it continues identically).
+    fn copy(&self) -> Self {
+        Self {
+            inner: self.inner.clone(),
+            seed: self.seed,
+            buf: Vec::new(),
+        }
+    }
+
+    fn __copy__(&self) -> Self {
+        self.copy()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.copy()
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.inner.config();
+        format!(
+            "Network(n_inputs={}, n_features={}, n_actions={}, seed={})",
+            c.n_inputs, c.n_features, c.n_actions, self.seed
+        )
+    }
+
+    fn __reduce__(&self, py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+        Err(raise(
+            py,
+            Kind::Base,
+            "rrl.Network is not picklable (nothing loaded from disk may run code); \
+             use net.state() / set_state()"
+                .to_string(),
+        ))
+    }
+}
+
+/// Register `Network`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyNetwork>()
+}

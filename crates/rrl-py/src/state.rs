@@ -1,0 +1,191 @@
+//! `state()` / `set_state()` across the boundary: SPEC 1.1's keys ↔ numpy arrays.
+//!
+//! Every key is checked for presence, dtype and shape here and named in the error;
+//! the invariants (masks, sums, signs) are checked by `rrl_core::NetworkState::validate`.
+
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyDict;
+use rrl_core::{NetworkConfig, NetworkState};
+
+use crate::error::{Kind, raise};
+
+/// SPEC 1.1's keys, in its order.
+pub const KEYS: [&str; 14] = [
+    "w_in",
+    "mask_in",
+    "w_out",
+    "mask_out",
+    "elig_in",
+    "elig_out",
+    "max_z",
+    "pred_w",
+    "pred_trace",
+    "solid",
+    "g",
+    "p",
+    "has_prev",
+    "action",
+];
+
+fn numpy(py: Python<'_>) -> PyResult<&Bound<'_, PyModule>> {
+    static NP: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
+    NP.get_or_try_init(py, || py.import("numpy").map(Bound::unbind))
+        .map(|m| m.bind(py))
+}
+
+/// The state as a dict of numpy arrays (float32, bool masks, 0-d arrays for scalars).
+pub fn to_dict<'py>(
+    py: Python<'py>,
+    s: &NetworkState,
+    c: &NetworkConfig,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (ni, nf, na) = (c.n_inputs, c.n_features, c.n_actions);
+    let d = PyDict::new(py);
+    let m2 = |v: &[f32], r: usize, k: usize| PyArray1::from_slice(py, v).reshape([r, k]);
+    let b2 = |v: &[bool], r: usize, k: usize| PyArray1::from_slice(py, v).reshape([r, k]);
+    d.set_item("w_in", m2(&s.w_in, ni, nf)?)?;
+    d.set_item("mask_in", b2(&s.mask_in, ni, nf)?)?;
+    d.set_item("w_out", m2(&s.w_out, nf, na)?)?;
+    d.set_item("mask_out", b2(&s.mask_out, nf, na)?)?;
+    d.set_item("elig_in", m2(&s.elig_in, ni, nf)?)?;
+    d.set_item("elig_out", m2(&s.elig_out, nf, na)?)?;
+    for (key, v) in [
+        ("max_z", &s.max_z),
+        ("pred_w", &s.pred_w),
+        ("pred_trace", &s.pred_trace),
+        ("solid", &s.solid),
+        ("g", &s.g),
+    ] {
+        d.set_item(key, PyArray1::from_slice(py, v))?;
+    }
+    let np = numpy(py)?;
+    let scalar =
+        |x: Bound<'py, PyAny>, dtype: &str| np.call_method1("asarray", (x, np.getattr(dtype)?));
+    d.set_item("p", scalar(s.p.into_pyobject(py)?.into_any(), "float32")?)?;
+    d.set_item(
+        "has_prev",
+        scalar(
+            pyo3::types::PyBool::new(py, s.has_prev)
+                .to_owned()
+                .into_any(),
+            "bool_",
+        )?,
+    )?;
+    d.set_item(
+        "action",
+        scalar(s.action.into_pyobject(py)?.into_any(), "int64")?,
+    )?;
+    Ok(d)
+}
+
+/// Parse and check a state dict; errors are `ValueError` subclasses naming the key.
+pub fn from_dict(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    c: &NetworkConfig,
+) -> PyResult<NetworkState> {
+    for key in d.keys() {
+        let key: String = key.extract()?;
+        if !KEYS.contains(&key.as_str()) {
+            let msg = format!(
+                "unknown state key `{key}`; expected exactly: {}",
+                KEYS.join(", ")
+            );
+            return Err(raise(py, Kind::InvalidState, msg));
+        }
+    }
+    let get = |key: &str| {
+        d.get_item(key)?.ok_or_else(|| {
+            raise(
+                py,
+                Kind::InvalidState,
+                format!("state key `{key}` is missing"),
+            )
+        })
+    };
+    let (ni, nf, na) = (c.n_inputs, c.n_features, c.n_actions);
+    let f32s = |key: &str, shape: &[usize]| -> PyResult<Vec<f32>> {
+        array::<f32>(py, key, &get(key)?, shape, "float32")
+    };
+    let bools = |key: &str, shape: &[usize]| -> PyResult<Vec<bool>> {
+        array::<bool>(py, key, &get(key)?, shape, "bool")
+    };
+    Ok(NetworkState {
+        w_in: f32s("w_in", &[ni, nf])?,
+        mask_in: bools("mask_in", &[ni, nf])?,
+        w_out: f32s("w_out", &[nf, na])?,
+        mask_out: bools("mask_out", &[nf, na])?,
+        elig_in: f32s("elig_in", &[ni, nf])?,
+        elig_out: f32s("elig_out", &[nf, na])?,
+        max_z: f32s("max_z", &[nf])?,
+        pred_w: f32s("pred_w", &[nf])?,
+        pred_trace: f32s("pred_trace", &[nf])?,
+        solid: f32s("solid", &[nf])?,
+        g: f32s("g", &[nf])?,
+        p: scalar(py, "p", &get("p")?)?,
+        has_prev: scalar(py, "has_prev", &get("has_prev")?)?,
+        action: scalar(py, "action", &get("action")?)?,
+    })
+}
+
+/// A numpy array of exactly `dtype` and `shape`, copied out (without an intermediate copy
+/// when it is contiguous).
+fn array<T: numpy::Element + Copy>(
+    py: Python<'_>,
+    key: &str,
+    value: &Bound<'_, PyAny>,
+    shape: &[usize],
+    dtype: &str,
+) -> PyResult<Vec<T>> {
+    let Ok(untyped) = value.cast::<PyUntypedArray>() else {
+        let tname = value.get_type().name()?;
+        let msg = format!("state key `{key}` must be a numpy array of dtype {dtype}, got {tname}");
+        return Err(raise(py, Kind::InvalidState, msg));
+    };
+    if untyped.shape() != shape {
+        let msg = format!(
+            "state key `{key}` has shape {:?}, expected {:?}",
+            untyped.shape(),
+            shape
+        );
+        return Err(raise(py, Kind::ShapeMismatch, msg));
+    }
+    let Ok(typed) = value.cast::<PyArrayDyn<T>>() else {
+        let got = untyped.dtype().str()?;
+        let msg = format!("state key `{key}` has dtype {got}, expected {dtype}");
+        return Err(raise(py, Kind::InvalidState, msg));
+    };
+    let ro = typed.try_readonly()?;
+    Ok(match ro.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => ro.as_array().iter().copied().collect(),
+    })
+}
+
+/// A Python scalar or a 0-d array, converted to `T`.
+fn scalar<'py, T: for<'a> FromPyObject<'a, 'py>>(
+    py: Python<'py>,
+    key: &str,
+    value: &Bound<'py, PyAny>,
+) -> PyResult<T> {
+    let v = match value.cast::<PyUntypedArray>() {
+        Ok(a) if a.ndim() == 0 => value.call_method0("item")?,
+        Ok(a) => {
+            let msg = format!(
+                "state key `{key}` must be a scalar, got shape {:?}",
+                a.shape()
+            );
+            return Err(raise(py, Kind::ShapeMismatch, msg));
+        }
+        Err(_) => value.clone(),
+    };
+    v.extract::<T>().map_err(|_| {
+        raise(
+            py,
+            Kind::InvalidState,
+            format!("state key `{key}` has the wrong type"),
+        )
+    })
+}

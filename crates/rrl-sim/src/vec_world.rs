@@ -1,0 +1,95 @@
+//! [`VecWorld`]: N independent worlds stepped in one call (for vector envs).
+
+use crate::arena::Arena;
+use crate::coding::Coding;
+use crate::config::CarConfig;
+use crate::error::SimError;
+use crate::world::{Reading, StepOutcome, World};
+
+/// N worlds on one arena and config; world `i` is seeded with `seed + i`.
+#[derive(Clone, Debug)]
+pub struct VecWorld {
+    worlds: Vec<World>,
+}
+
+fn check_len(name: &'static str, expected: usize, got: usize) -> Result<(), SimError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(SimError::BufferSize {
+            name,
+            expected,
+            got,
+        })
+    }
+}
+
+impl VecWorld {
+    /// `n` worlds (n >= 1), world `i` seeded with `seed.wrapping_add(i)`.
+    pub fn new(arena: &Arena, config: CarConfig, n: usize, seed: u64) -> Result<Self, SimError> {
+        if n == 0 {
+            return Err(SimError::config("n", "need at least one world"));
+        }
+        let worlds = (0..n as u64)
+            .map(|i| World::new(arena, config.clone(), seed.wrapping_add(i)))
+            .collect::<Result<_, _>>()?;
+        Ok(Self { worlds })
+    }
+
+    /// Number of worlds.
+    pub fn len(&self) -> usize {
+        self.worlds.len()
+    }
+
+    /// Always false (a `VecWorld` has at least one world).
+    pub fn is_empty(&self) -> bool {
+        self.worlds.is_empty()
+    }
+
+    /// The worlds.
+    pub fn worlds(&self) -> &[World] {
+        &self.worlds
+    }
+
+    /// The worlds, mutably (to reset or move one).
+    pub fn worlds_mut(&mut self) -> &mut [World] {
+        &mut self.worlds
+    }
+
+    /// Resets every world (world `i` re-seeded with `seed + i` when `seed` is given).
+    pub fn reset(&mut self, seed: Option<u64>, readings: &mut [Reading]) -> Result<(), SimError> {
+        check_len("readings", self.worlds.len(), readings.len())?;
+        for (i, (w, r)) in self.worlds.iter_mut().zip(readings).enumerate() {
+            *r = w.reset(seed.map(|s| s.wrapping_add(i as u64)));
+        }
+        Ok(())
+    }
+
+    /// Steps world `i` with `actions[i]` into `outcomes[i]`. All actions are
+    /// checked first, so on error no world has moved.
+    pub fn step(
+        &mut self,
+        actions: &[usize],
+        outcomes: &mut [StepOutcome],
+    ) -> Result<(), SimError> {
+        check_len("actions", self.worlds.len(), actions.len())?;
+        check_len("outcomes", self.worlds.len(), outcomes.len())?;
+        if let Some(a) = actions.iter().find(|a| **a >= crate::config::N_ACTIONS) {
+            return Err(SimError::InvalidAction(*a));
+        }
+        for ((w, a), o) in self.worlds.iter_mut().zip(actions).zip(outcomes) {
+            *o = w.step(*a)?;
+        }
+        Ok(())
+    }
+
+    /// Codes every world's last reading into `out` (`len() * coding.n_inputs()`, row per world).
+    pub fn encode(&self, coding: &Coding, out: &mut [f32]) -> Result<(), SimError> {
+        let n = coding.n_inputs();
+        check_len("out", self.worlds.len() * n, out.len())?;
+        for (w, row) in self.worlds.iter().zip(out.chunks_exact_mut(n)) {
+            coding.encode(&w.reading(), row)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The whole check, from a fresh machine: installs what it needs, then lints, builds,
+# tests Rust and Python. CI runs exactly this (.ci/run calls it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "Python tools"
+python3 -m pip install -q --disable-pip-version-check --root-user-action=ignore \
+  "numpy>=1.24" "gymnasium>=1.0" "pytest>=8" "hypothesis>=6" "ruff>=0.6" "mypy>=1.10" "maturin>=1.9,<2"
+
+step "Rust: format, lints"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "Rust: tests"
+cargo test --workspace
+cargo test -p rrl-core --features serde --test serde
+
+step "Rust: rrl-core without std (no_std + alloc)"
+cargo build -p rrl-core --no-default-features
+cargo build -p rrl-core --no-default-features --features serde
+
+step "Python: build and install the package"
+python3 -m pip install -q --disable-pip-version-check --root-user-action=ignore --force-reinstall --no-deps .
+
+step "Python: lints, types, stubs"
+ruff check python tests
+ruff format --check python tests
+python3 -m mypy
+python3 -m mypy.stubtest rrl._rrl
+
+step "Python: tests"
+python3 -m pytest

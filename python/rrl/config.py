@@ -1,0 +1,83 @@
+"""The network's configuration: SPEC 1's parameters with the paper's defaults
+(Appendix D). The Rust core is the one source of truth for the defaults; a test checks
+that this file agrees with it."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from . import _rrl
+
+__all__ = ["NetworkConfig"]
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """Sizes and parameters of the network (SPEC 1). Build one with keywords, or take
+    :meth:`paper`. Values are checked by :meth:`validate` (and when a network is made).
+    """
+
+    n_inputs: int = 22
+    """Number of inputs (22 for SPEC 2's coding: 2 bumpers + 5 sonars x 4 units)."""
+    n_features: int = 250
+    """Number of feature detectors in the 1-D field."""
+    n_actions: int = 6
+    """Number of actions (SPEC 3: LF, SF, RF, LR, SR, RR)."""
+    neighborhood: int = 5
+    """N: winner-take-all reach, in units; j competes with j-N..j+N (eq. 2)."""
+    local_neighborhood: int = 1
+    """N': a non-winner this close to a winner is partly active (eq. 3), in units."""
+    gamma: float = 0.35
+    """gamma: activity scale of a winner's local neighbours (eq. 3), in [0, 1]."""
+    p_in: float = 0.35
+    """Probability that an input connects to a feature, in [0, 1]."""
+    p_out: float = 1.0
+    """Probability that a feature connects to an action, in [0, 1]."""
+    noise_f: float = 0.05
+    """Feature noise gain: uniform in [-noise_f, noise_f] (eq. 1)."""
+    noise_a: float = 0.15
+    """Action noise gain: uniform in [-noise_a, noise_a] (eq. 4)."""
+    scale: float = 4.0
+    """Exponent of the sub-threshold non-linearity (A.1), > 0."""
+    offset: float = 0.05
+    """The sliding threshold sits this far below the largest net input seen (A.2)."""
+    alpha: float = 0.1
+    """alpha: learning rate of W (eq. 24)."""
+    alpha_out: float = 0.15
+    """alpha': learning rate of W' (eq. 25)."""
+    tau: float = 1.0
+    """tau: eligibility time constant of W, in steps (eq. 14); 0 = no memory."""
+    tau_out: float = 1.0
+    """tau': eligibility time constant of W', in steps (eq. 15)."""
+    lambda_: float = 0.85
+    """lambda: discount of future reinforcement (eq. 20), in [0, 1]."""
+    mu: float = 0.01
+    """mu: predictor learning rate (B.5)."""
+    upsilon: float = 0.5
+    """upsilon: decay of the predictor's trace of past states (B.8), in [0, 1]."""
+    accum_rate: float = 0.05
+    """Rate of weight solidification (eq. 23)."""
+
+    @classmethod
+    def paper(cls) -> NetworkConfig:
+        """Appendix D's parameters, as the Rust core defines them."""
+        return cls(**_rrl.paper_config())
+
+    def validate(self) -> NetworkConfig:
+        """Check every field; raises :class:`rrl.InvalidConfig` naming the first bad one."""
+        _rrl.validate_config(**self.to_dict())
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a plain dict (SPEC names)."""
+        return dataclasses.asdict(self)
+
+    def replace(self, **changes: Any) -> NetworkConfig:
+        """A copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+    def network(self, seed: int = 0) -> _rrl.Network:
+        """A new :class:`rrl.Network` with this configuration."""
+        return _rrl.Network(seed=seed, **self.to_dict())

@@ -1,0 +1,45 @@
+"""The exceptions rrl raises. Every one is an :class:`RrlError`; where Python has a
+fitting built-in (``ValueError``, ``ArithmeticError``) the class subclasses it too, so
+``except ValueError`` keeps working."""
+
+from __future__ import annotations
+
+__all__ = [
+    "CheckpointError",
+    "InvalidConfig",
+    "InvalidInput",
+    "InvalidState",
+    "NumericalError",
+    "RrlError",
+    "ShapeMismatch",
+]
+
+
+class RrlError(Exception):
+    """Base class of every rrl error."""
+
+
+class InvalidConfig(RrlError, ValueError):
+    """A configuration parameter is unknown, of the wrong type, or out of range.
+    The message names the parameter and what it must satisfy."""
+
+
+class ShapeMismatch(RrlError, ValueError):
+    """An array has the wrong length or shape (inputs, or a state key)."""
+
+
+class InvalidInput(RrlError, ValueError):
+    """An input or reward is NaN, infinite, or not a number."""
+
+
+class InvalidState(RrlError, ValueError):
+    """A state handed to ``set_state`` is missing a key, has a wrong dtype, or breaks
+    an invariant of SPEC 1.1 (weights off their mask, columns not summing to 1, ...)."""
+
+
+class NumericalError(RrlError, ArithmeticError):
+    """A computation overflowed; the step was refused and nothing changed."""
+
+
+class CheckpointError(RrlError, ValueError):
+    """A checkpoint file is truncated, corrupted, of another version or size."""
