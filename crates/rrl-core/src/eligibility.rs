@@ -22,16 +22,39 @@ pub(crate) fn flush(x: f32) -> f32 {
 /// Evaluated as `κ·e + ((1-κ)·I_i)·G_j·W_ij`.
 #[inline]
 pub(crate) fn trace_in(e: &mut [f32], w: &[f32], inputs: &[f32], g: &[f32], kappa: f32) {
-    let n_feat = g.len();
+    let n = g.len();
     let one_minus = 1.0 - kappa;
-    for ((e_row, w_row), &x) in e
-        .chunks_exact_mut(n_feat)
-        .zip(w.chunks_exact(n_feat))
-        .zip(inputs)
-    {
+    for (i, &x) in inputs.iter().enumerate() {
         let c = one_minus * x;
-        for ((eij, &wij), &gj) in e_row.iter_mut().zip(w_row).zip(g) {
-            *eij = flush(kappa * *eij + c * gj * wij);
+        let (e_row, w_row) = (&mut e[i * n..(i + 1) * n], &w[i * n..(i + 1) * n]);
+        for j in 0..n {
+            e_row[j] = flush(kappa * e_row[j] + c * g[j] * w_row[j]);
+        }
+    }
+}
+
+/// The second half of eq. 12 (`W_ij ← W_ij·(1/s_j)`, flushed) fused with eq. 14 in one
+/// pass over W and e: the same arithmetic as `projection::normalize_in` followed by
+/// [`trace_in`], for the usual case where no column of W summed to 0.
+#[inline]
+pub(crate) fn normalize_and_trace_in(
+    e: &mut [f32],
+    w: &mut [f32],
+    inv: &[f32],
+    inputs: &[f32],
+    g: &[f32],
+    kappa: f32,
+) {
+    let n = g.len();
+    let inv = &inv[..n];
+    let one_minus = 1.0 - kappa;
+    for (i, &x) in inputs.iter().enumerate() {
+        let c = one_minus * x;
+        let (e_row, w_row) = (&mut e[i * n..(i + 1) * n], &mut w[i * n..(i + 1) * n]);
+        for j in 0..n {
+            let wij = flush(w_row[j] * inv[j]); // eq. 12
+            w_row[j] = wij;
+            e_row[j] = flush(kappa * e_row[j] + c * g[j] * wij); // eq. 14
         }
     }
 }

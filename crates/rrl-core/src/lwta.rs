@@ -128,6 +128,19 @@ pub(crate) fn contrast(
     }
 }
 
+/// The indices of the non-zero entries of `g`, ascending, into `out`; returns how many.
+/// Branch-free, so a random activity pattern costs no mispredictions; the sums over
+/// active features (eq. 4, B.7, eq. 21) then visit them in the same order as a scan.
+#[inline]
+pub(crate) fn active(g: &[f32], out: &mut [u32]) -> usize {
+    let mut n = 0;
+    for (j, &gj) in g.iter().enumerate() {
+        out[n] = j as u32;
+        n += usize::from(gj != 0.0);
+    }
+    n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,6 +162,13 @@ mod tests {
                 assert_eq!(o, naive_max(&x, r, j), "r={r} j={j}");
             }
         }
+    }
+
+    #[test]
+    fn active_lists_the_non_zero_entries() {
+        let mut out = [0u32; 5];
+        let n = active(&[0.0, 0.3, 0.0, 0.1, 0.2], &mut out);
+        assert_eq!(&out[..n], &[1, 3, 4]);
     }
 
     #[test]

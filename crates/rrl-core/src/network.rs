@@ -41,10 +41,18 @@ struct Scratch {
     g_new: Vec<f32>,
     votes: Vec<f32>,
     tmp: Vec<f32>,
-    learn: projection::LearnScratch,
+    /// Scratch of the W update; holds 1/s_j from step 7.4 until step 9.
+    learn_in: projection::LearnScratch,
+    learn_out: projection::LearnScratch,
     window: WindowScratch,
     /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
     modulation: Vec<f32>,
+    /// Indices of this step's non-zero G, ascending (`n_active` of them).
+    active: Vec<u32>,
+    n_active: usize,
+    /// The same for the state's `g` (the previous step's G).
+    active_prev: Vec<u32>,
+    n_active_prev: usize,
     /// b_j: connections into feature j (eq. 6).
     fan_in: Vec<u32>,
     /// b'_j: connections out of feature j (eq. 7).
@@ -61,9 +69,14 @@ impl Scratch {
             g_new: vec![0.0; n],
             votes: vec![0.0; cfg.n_actions],
             tmp: vec![0.0; n],
-            learn: projection::LearnScratch::new(n),
+            learn_in: projection::LearnScratch::new(n),
+            learn_out: projection::LearnScratch::new(n),
             window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
             modulation: vec![1.0; n],
+            active: vec![0; n],
+            n_active: 0,
+            active_prev: vec![0; n],
+            n_active_prev: 0,
             fan_in: vec![0; n],
             fan_out: vec![0; n],
         }
@@ -77,6 +90,7 @@ impl Scratch {
         for (m, &r) in self.modulation.iter_mut().zip(&s.solid) {
             *m = solidification::plasticity(r, cfg.accum_rate);
         }
+        self.n_active_prev = lwta::active(&s.g, &mut self.active_prev);
     }
 }
 
@@ -177,6 +191,7 @@ impl Network {
     /// Start a new episode (SPEC 1.2, `reset_traces`).
     pub fn reset_traces(&mut self) {
         self.state.reset_traces();
+        self.scratch.n_active_prev = 0;
     }
 
     /// One step of SPEC 1.2: `inputs` is I now, `reward` the teacher's R for the action
@@ -279,8 +294,10 @@ impl Network {
             &mut sc.tmp,
             &mut sc.g_new,
         );
+        sc.n_active = lwta::active(&sc.g_new, &mut sc.active);
+        let act = &sc.active[..sc.n_active];
         // 6. Prediction of the new state (B.7), under the W̄ of before this step.
-        let p_new = predictor::predict(&sc.g_new, &st.pred_w);
+        let p_new = predictor::predict(&sc.g_new, &st.pred_w, act);
         if !p_new.is_finite() {
             return Err(Error::NumericalOverflow {
                 quantity: "prediction",
@@ -290,6 +307,7 @@ impl Network {
 
         // 7. Learning, only when a previous step exists.
         self.learned = learn && st.has_prev;
+        let mut pending_normalize = false;
         self.r_internal = 0.0;
         if self.learned {
             // 7.1 Internal reinforcement (eq. 20).
@@ -303,20 +321,25 @@ impl Network {
             // 7.2 Predictor (B.5).
             predictor::learn(&mut st.pred_w, &st.pred_trace, c.mu, r);
             // 7.3 Solidification (eq. 21-23), over the previous step's G.
-            solidification::accumulate(&mut st.solid, &mut sc.modulation, &st.g, r, c.accum_rate);
-            // 7.4 Input weights (eq. 24, 12).
-            let m = &sc.modulation;
-            projection::learn_in(
-                &mut st.w_in,
-                &st.elig_in,
-                &st.mask_in,
-                &sc.fan_in,
-                m,
-                c.alpha * r,
-                &mut sc.learn,
+            let act_prev = &sc.active_prev[..sc.n_active_prev];
+            solidification::accumulate(
+                &mut st.solid,
+                &mut sc.modulation,
+                &st.g,
+                act_prev,
+                r,
+                c.accum_rate,
             );
+            // 7.4 Input weights (eq. 24, 12). The multiply by 1/s_j of eq. 12 is applied
+            // in step 9's pass over W, fused with eq. 14 (W is not read in between).
+            let m = &sc.modulation;
+            let empty_column =
+                projection::learn_in(&mut st.w_in, &st.elig_in, m, c.alpha * r, &mut sc.learn_in);
+            if empty_column {
+                projection::normalize_in(&mut st.w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
+            }
+            pending_normalize = !empty_column;
             // 7.5 Output weights (eq. 25, 13).
-            let n_act = c.n_actions;
             projection::learn_out(
                 &mut st.w_out,
                 &st.elig_out,
@@ -324,12 +347,17 @@ impl Network {
                 &sc.fan_out,
                 m,
                 c.alpha_out * r,
-                n_act,
+                &mut sc.learn_out,
             );
         }
 
         // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.
-        projection::votes(&st.w_out, &sc.g_new, &mut sc.votes);
+        projection::votes(
+            &st.w_out,
+            &sc.g_new,
+            &sc.active[..sc.n_active],
+            &mut sc.votes,
+        );
         for a in sc.votes.iter_mut() {
             *a += self.rng.symmetric(c.noise_a);
         }
@@ -341,7 +369,19 @@ impl Network {
         }
 
         // 9. Eligibility (eq. 14-15) with the updated weights.
-        eligibility::trace_in(&mut st.elig_in, &st.w_in, inputs, &sc.g_new, self.kappa);
+        if pending_normalize {
+            let inv = sc.learn_in.inverse();
+            eligibility::normalize_and_trace_in(
+                &mut st.elig_in,
+                &mut st.w_in,
+                inv,
+                inputs,
+                &sc.g_new,
+                self.kappa,
+            );
+        } else {
+            eligibility::trace_in(&mut st.elig_in, &st.w_in, inputs, &sc.g_new, self.kappa);
+        }
         eligibility::trace_out(
             &mut st.elig_out,
             &st.w_out,
@@ -353,8 +393,10 @@ impl Network {
         // 10. Predictor trace (B.8).
         predictor::trace(&mut st.pred_trace, &sc.g_new, c.upsilon);
         // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.
-        st.p = predictor::predict(&sc.g_new, &st.pred_w);
+        st.p = predictor::predict(&sc.g_new, &st.pred_w, &sc.active[..sc.n_active]);
         st.g.copy_from_slice(&sc.g_new);
+        sc.active_prev.copy_from_slice(&sc.active);
+        sc.n_active_prev = sc.n_active;
         st.has_prev = true;
         st.action = action as i32;
         activation::raise_threshold(&mut st.max_z, &sc.z);

@@ -1,13 +1,12 @@
 //! The reinforcement predictor: a linear TD(υ) learner on G (Appendix B, eq. 18-20).
 
-/// B.7: `P(x) = G·W̄`, summed in feature order; silent features add exactly nothing.
+/// B.7: `P(x) = G·W̄`, summed in feature order over the active features `act` (the
+/// non-zero entries of G; silent features add exactly nothing).
 #[inline]
-pub(crate) fn predict(g: &[f32], pred_w: &[f32]) -> f32 {
+pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
     let mut p = 0.0f32;
-    for (&gj, &wj) in g.iter().zip(pred_w) {
-        if gj != 0.0 {
-            p += gj * wj;
-        }
+    for &j in act {
+        p += g[j as usize] * pred_w[j as usize];
     }
     p
 }
@@ -44,7 +43,7 @@ mod tests {
     fn td_step_by_hand() {
         let g = [0.5, 0.0, 1.0];
         let mut w = [0.2, 9.0, -0.4];
-        assert_eq!(predict(&g, &w), 0.5 * 0.2 + 1.0 * -0.4);
+        assert_eq!(predict(&g, &w, &[0, 2]), 0.5 * 0.2 + 1.0 * -0.4);
         // R' = 0.8 + 0.85·(-0.3) - 0.1 = 0.445
         let r = internal_reinforcement(0.8, 0.85, -0.3, 0.1);
         assert!((r - 0.445).abs() < 1e-6);

@@ -85,25 +85,26 @@ pub(crate) fn uniform_on_mask(
 #[inline]
 pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
     z.fill(0.0);
-    let n_feat = z.len();
-    for (row, &x) in w_in.chunks_exact(n_feat).zip(inputs) {
-        for (zj, &w) in z.iter_mut().zip(row) {
-            *zj += w * x;
+    let n = z.len();
+    for (i, &x) in inputs.iter().enumerate() {
+        let row = &w_in[i * n..(i + 1) * n];
+        for j in 0..n {
+            z[j] += row[j] * x;
         }
     }
 }
 
-/// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order. Silent
-/// features (G_j = 0) add exactly nothing and are skipped.
+/// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
+/// active features `act` (silent ones, G_j = 0, add exactly nothing).
 #[inline]
-pub(crate) fn votes(w_out: &[f32], g: &[f32], a: &mut [f32]) {
+pub(crate) fn votes(w_out: &[f32], g: &[f32], act: &[u32], a: &mut [f32]) {
     a.fill(0.0);
     let n_act = a.len();
-    for (row, &gj) in w_out.chunks_exact(n_act).zip(g) {
-        if gj != 0.0 {
-            for (ak, &w) in a.iter_mut().zip(row) {
-                *ak += w * gj;
-            }
+    for &j in act {
+        let j = j as usize;
+        let gj = g[j];
+        for (ak, &w) in a.iter_mut().zip(&w_out[j * n_act..(j + 1) * n_act]) {
+            *ak += w * gj;
         }
     }
 }
@@ -115,7 +116,7 @@ pub(crate) struct LearnScratch {
     rate: Vec<f32>,
     /// The |e| below which a_j·e would be an f32 subnormal.
     cut: Vec<f32>,
-    /// Column sums of W, then their inverses.
+    /// Column sums of W (row sums of W'), then their inverses.
     colsum: Vec<f32>,
 }
 
@@ -126,6 +127,11 @@ impl LearnScratch {
             cut: vec![0.0; n_feat],
             colsum: vec![0.0; n_feat],
         }
+    }
+
+    /// The reciprocals of the column sums left by [`learn_in`].
+    pub(crate) fn inverse(&self) -> &[f32] {
+        &self.colsum
     }
 
     fn prepare(&mut self, m: &[f32], alpha_r: f32) {
@@ -151,41 +157,59 @@ fn significant(e: f32, cut: f32) -> f32 {
     if e.abs() < cut { 0.0 } else { e }
 }
 
-/// Eq. 24 then eq. 12 on W: `W_ij ← max(0, W_ij + α·R'·e_ij·M_j)`, then each column
-/// divided by its sum; a column summing to 0 is reset to `1/b_j` on its mask.
-/// The product is evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
+/// Eq. 24 and the first half of eq. 12 on W: `W_ij ← max(0, W_ij + α·R'·e_ij·M_j)`,
+/// then the column sums and their reciprocals, left in `sc.inverse()`. The product is
+/// evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
+///
+/// The division itself (`W_ij · (1/s_j)`) is applied by [`normalize_in`], or fused with
+/// the eligibility pass that follows (`eligibility::normalize_and_trace_in`), which
+/// saves a pass over W. Returns whether some column summed to 0; then
+/// [`normalize_in`] must be used, and it resets those columns to `1/b_j` on the mask.
 pub(crate) fn learn_in(
     w: &mut [f32],
     e: &[f32],
-    mask: &[bool],
-    fan: &[u32],
     m: &[f32],
     alpha_r: f32,
     sc: &mut LearnScratch,
-) {
-    let n_feat = sc.colsum.len();
+) -> bool {
+    let n = sc.colsum.len();
     sc.prepare(m, alpha_r);
-    sc.colsum.fill(0.0);
-    for (w_row, e_row) in w.chunks_exact_mut(n_feat).zip(e.chunks_exact(n_feat)) {
-        let cols = sc.rate.iter().zip(&sc.cut).zip(sc.colsum.iter_mut());
-        for ((wij, &eij), ((&aj, &cj), s)) in w_row.iter_mut().zip(e_row).zip(cols) {
-            *wij = (*wij + aj * significant(eij, cj)).max(0.0); // eq. 24
-            *s += *wij;
+    let (rate, cut, sum) = (&sc.rate[..n], &sc.cut[..n], &mut sc.colsum[..n]);
+    sum.fill(0.0);
+    for (w_row, e_row) in w.chunks_exact_mut(n).zip(e.chunks_exact(n)) {
+        let (w_row, e_row) = (&mut w_row[..n], &e_row[..n]);
+        for j in 0..n {
+            let wij = (w_row[j] + rate[j] * significant(e_row[j], cut[j])).max(0.0); // eq. 24
+            w_row[j] = wij;
+            sum[j] += wij;
         }
     }
-    // Eq. 12: one division per column, then a multiply per synapse.
-    let mut reset = false;
-    for s in sc.colsum.iter_mut() {
-        reset |= *s == 0.0;
+    invert(sum)
+}
+
+/// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
+fn invert(sums: &mut [f32]) -> bool {
+    let mut any_zero = false;
+    for s in sums.iter_mut() {
+        any_zero |= *s == 0.0;
         *s = if *s == 0.0 { 0.0 } else { 1.0 / *s };
     }
-    for w_row in w.chunks_exact_mut(n_feat) {
-        for (wij, &inv) in w_row.iter_mut().zip(sc.colsum.iter()) {
-            *wij = flush(*wij * inv);
+    any_zero
+}
+
+/// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and a
+/// column whose sum was 0 reset to `1/b_j` on its mask.
+pub(crate) fn normalize_in(w: &mut [f32], mask: &[bool], fan: &[u32], sc: &LearnScratch) {
+    let n = sc.colsum.len();
+    let inv = &sc.colsum[..n];
+    for w_row in w.chunks_exact_mut(n) {
+        let w_row = &mut w_row[..n];
+        for j in 0..n {
+            w_row[j] = flush(w_row[j] * inv[j]);
         }
     }
-    if reset {
-        reset_empty(w, mask, fan, &sc.colsum, n_feat);
+    if inv.contains(&0.0) {
+        reset_empty(w, mask, fan, inv, n);
     }
 }
 
@@ -203,7 +227,9 @@ fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: u
 
 /// Eq. 25 then eq. 13 on W': `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row
 /// divided by its sum; a row summing to 0 is reset to `1/b'_j` on its mask. The product
-/// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`].
+/// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`]. The per-row factors and
+/// the reciprocals of the row sums are computed in contiguous passes over the features
+/// (no division inside the row loop).
 pub(crate) fn learn_out(
     w: &mut [f32],
     e: &[f32],
@@ -211,28 +237,45 @@ pub(crate) fn learn_out(
     fan: &[u32],
     m: &[f32],
     alpha_r: f32,
-    n_act: usize,
+    sc: &mut LearnScratch,
 ) {
-    let rows = w
-        .chunks_exact_mut(n_act)
-        .zip(e.chunks_exact(n_act))
-        .zip(mask.chunks_exact(n_act));
-    for (((w_row, e_row), m_row), (&mj, &b)) in rows.zip(m.iter().zip(fan)) {
-        let mut sum = 0.0f32;
-        let aj = alpha_r * mj;
-        let cut = SUBNORMAL / aj.abs();
-        for (wjk, &ejk) in w_row.iter_mut().zip(e_row) {
-            *wjk = (*wjk + aj * significant(ejk, cut)).max(0.0); // eq. 25
-            sum += *wjk;
+    let n_feat = m.len();
+    let n_act = w.len() / n_feat.max(1);
+    sc.prepare(m, alpha_r);
+    let (rate, cut, sums) = (
+        &sc.rate[..n_feat],
+        &sc.cut[..n_feat],
+        &mut sc.colsum[..n_feat],
+    );
+    for j in 0..n_feat {
+        let (w_row, e_row) = (
+            &mut w[j * n_act..(j + 1) * n_act],
+            &e[j * n_act..(j + 1) * n_act],
+        );
+        let (aj, cj) = (rate[j], cut[j]);
+        let mut s = 0.0f32;
+        for k in 0..n_act {
+            let wjk = (w_row[k] + aj * significant(e_row[k], cj)).max(0.0); // eq. 25
+            w_row[k] = wjk;
+            s += wjk;
         }
-        if sum == 0.0 {
-            for (wjk, &on) in w_row.iter_mut().zip(m_row) {
-                *wjk = if on { 1.0 / b as f32 } else { 0.0 };
-            }
-        } else {
-            let inv = 1.0 / sum;
-            for wjk in w_row.iter_mut() {
-                *wjk = flush(*wjk * inv);
+        sums[j] = s;
+    }
+    // Eq. 13: reciprocals in one vectorised pass, then a multiply per synapse.
+    let reset = invert(sums);
+    for j in 0..n_feat {
+        let inv = sums[j];
+        for wjk in &mut w[j * n_act..(j + 1) * n_act] {
+            *wjk = flush(*wjk * inv);
+        }
+    }
+    if reset {
+        let rows = w.chunks_exact_mut(n_act).zip(mask.chunks_exact(n_act));
+        for ((w_row, m_row), (&inv, &b)) in rows.zip(sums.iter().zip(fan)) {
+            if inv == 0.0 {
+                for (wjk, &on) in w_row.iter_mut().zip(m_row) {
+                    *wjk = if on { 1.0 / b as f32 } else { 0.0 };
+                }
             }
         }
     }

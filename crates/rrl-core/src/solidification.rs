@@ -5,11 +5,13 @@
 ///
 /// `modulation` caches M. It changes only where R̄ changes (R' > 0 and g_j ≠ 0), so only
 /// those entries are recomputed; the cache equals eq. 23 applied to every j.
+/// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing).
 #[inline]
 pub(crate) fn accumulate(
     solid: &mut [f32],
     modulation: &mut [f32],
     g_prev: &[f32],
+    act_prev: &[u32],
     r_internal: f32,
     accum_rate: f32,
 ) {
@@ -17,11 +19,10 @@ pub(crate) fn accumulate(
     if r_pos == 0.0 {
         return; // R̄ += 0·g changes nothing
     }
-    for ((s, m), &gj) in solid.iter_mut().zip(modulation.iter_mut()).zip(g_prev) {
-        if gj != 0.0 {
-            *s += r_pos * gj;
-            *m = plasticity(*s, accum_rate);
-        }
+    for &j in act_prev {
+        let j = j as usize;
+        solid[j] += r_pos * g_prev[j];
+        modulation[j] = plasticity(solid[j], accum_rate);
     }
 }
 
@@ -45,9 +46,9 @@ mod tests {
     fn only_positive_internal_reinforcement_solidifies() {
         let mut s = [0.0, 1.0];
         let mut m = [1.0, plasticity(1.0, 0.05)];
-        accumulate(&mut s, &mut m, &[0.5, 0.0], -0.3, 0.05);
+        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05);
         assert_eq!(s, [0.0, 1.0]);
-        accumulate(&mut s, &mut m, &[0.5, 0.0], 0.4, 0.05);
+        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05);
         assert_eq!(s, [0.2, 1.0]);
         assert_eq!(m[0], libm::expf(-0.05 * 0.2));
         assert_eq!(m[1], libm::expf(-0.05));
