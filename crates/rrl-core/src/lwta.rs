@@ -29,7 +29,7 @@ impl WindowScratch {
 /// wrap; outside it counts as 0, which never exceeds a non-negative activity).
 ///
 /// Reaches up to [`SHORT_REACH`] take the maximum of `2r+1` shifted copies (vectorised,
-/// at most 9 passes); longer ones use van Herk / Gil-Werman, three passes whatever `r`.
+/// at most 17 passes); longer ones use van Herk / Gil-Werman, three passes whatever `r`.
 /// Either way the cost is bounded by a constant times `n`.
 pub(crate) fn window_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     if r <= SHORT_REACH {
@@ -40,7 +40,7 @@ pub(crate) fn window_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [
 }
 
 /// Reach up to which [`window_max`] uses shifted copies.
-const SHORT_REACH: usize = 4;
+const SHORT_REACH: usize = 8;
 
 fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     let n = x.len();

@@ -247,26 +247,21 @@ pub(crate) fn learn_out(
         &sc.cut[..n_feat],
         &mut sc.colsum[..n_feat],
     );
-    for j in 0..n_feat {
-        let (w_row, e_row) = (
-            &mut w[j * n_act..(j + 1) * n_act],
-            &e[j * n_act..(j + 1) * n_act],
-        );
-        let (aj, cj) = (rate[j], cut[j]);
-        let mut s = 0.0f32;
-        for k in 0..n_act {
-            let wjk = (w_row[k] + aj * significant(e_row[k], cj)).max(0.0); // eq. 25
-            w_row[k] = wjk;
-            s += wjk;
-        }
-        sums[j] = s;
+    // The paper's 6 actions get a loop unrolled at compile time (rows as [f32; 6]).
+    match n_act {
+        6 => update_rows::<6>(w, e, rate, cut, sums),
+        _ => update_rows_dyn(w, e, rate, cut, sums, n_act),
     }
     // Eq. 13: reciprocals in one vectorised pass, then a multiply per synapse.
     let reset = invert(sums);
-    for j in 0..n_feat {
-        let inv = sums[j];
-        for wjk in &mut w[j * n_act..(j + 1) * n_act] {
-            *wjk = flush(*wjk * inv);
+    match n_act {
+        6 => scale_rows::<6>(w, sums),
+        _ => {
+            for (w_row, &inv) in w.chunks_exact_mut(n_act).zip(sums.iter()) {
+                for wjk in w_row {
+                    *wjk = flush(*wjk * inv);
+                }
+            }
         }
     }
     if reset {
@@ -277,6 +272,61 @@ pub(crate) fn learn_out(
                     *wjk = if on { 1.0 / b as f32 } else { 0.0 };
                 }
             }
+        }
+    }
+}
+
+/// Eq. 25 for rows of a compile-time width `A`, with each row's sum into `sums`.
+fn update_rows<const A: usize>(
+    w: &mut [f32],
+    e: &[f32],
+    rate: &[f32],
+    cut: &[f32],
+    sums: &mut [f32],
+) {
+    let (w_rows, _) = w.as_chunks_mut::<A>();
+    let (e_rows, _) = e.as_chunks::<A>();
+    for ((w_row, e_row), ((&aj, &cj), s)) in w_rows
+        .iter_mut()
+        .zip(e_rows)
+        .zip(rate.iter().zip(cut).zip(sums))
+    {
+        let mut sum = 0.0f32;
+        for k in 0..A {
+            let wjk = (w_row[k] + aj * significant(e_row[k], cj)).max(0.0); // eq. 25
+            w_row[k] = wjk;
+            sum += wjk;
+        }
+        *s = sum;
+    }
+}
+
+/// [`update_rows`] for any width.
+fn update_rows_dyn(
+    w: &mut [f32],
+    e: &[f32],
+    rate: &[f32],
+    cut: &[f32],
+    sums: &mut [f32],
+    n_act: usize,
+) {
+    let rows = w.chunks_exact_mut(n_act).zip(e.chunks_exact(n_act));
+    for ((w_row, e_row), ((&aj, &cj), s)) in rows.zip(rate.iter().zip(cut).zip(sums)) {
+        let mut sum = 0.0f32;
+        for (wjk, &ejk) in w_row.iter_mut().zip(e_row) {
+            *wjk = (*wjk + aj * significant(ejk, cj)).max(0.0); // eq. 25
+            sum += *wjk;
+        }
+        *s = sum;
+    }
+}
+
+/// Eq. 13's multiply by the row's reciprocal sum, rows of width `A`.
+fn scale_rows<const A: usize>(w: &mut [f32], inv: &[f32]) {
+    let (w_rows, _) = w.as_chunks_mut::<A>();
+    for (w_row, &i) in w_rows.iter_mut().zip(inv) {
+        for wjk in w_row.iter_mut() {
+            *wjk = flush(*wjk * i);
         }
     }
 }
