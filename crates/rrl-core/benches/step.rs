@@ -69,9 +69,14 @@ fn paper(c: &mut Criterion) {
     });
 }
 
+/// Larger fields with the paper's parameters, except μ scaled by 250/n_features: B.5's
+/// step is not normalised by the activity, and with μ = 0.01 the predictor diverges on
+/// fields of 10k features (see DEVIATIONS.md). The cost per step does not depend on μ.
 fn scaling(c: &mut Criterion) {
     for (id, n_feat) in [("1k", 1_000), ("10k", 10_000), ("100k", 100_000)] {
-        bench_step(c, id, NetworkConfig::with_sizes(22, n_feat, 6));
+        let mut cfg = NetworkConfig::with_sizes(22, n_feat, 6);
+        cfg.mu = 0.01 * 250.0 / n_feat as f32;
+        bench_step(c, id, cfg);
     }
 }
 

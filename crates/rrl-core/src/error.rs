@@ -44,6 +44,12 @@ pub enum Error {
         /// Number of elements given.
         got: usize,
     },
+    /// A checkpoint is truncated, corrupted, of another format version, or does not
+    /// decode.
+    Checkpoint {
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// An array given to `set_state` breaks an invariant of SPEC 1.1 / 1.2.
     InvalidState {
         /// The SPEC 1.1 key.
@@ -78,6 +84,7 @@ impl fmt::Display for Error {
                 f,
                 "state key `{key}` has {got} elements, expected {expected}"
             ),
+            Error::Checkpoint { problem } => write!(f, "checkpoint rejected: {problem}"),
             Error::InvalidState { key, problem } => {
                 write!(f, "state key `{key}` is invalid: {problem}")
             }

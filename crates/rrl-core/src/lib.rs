@@ -22,12 +22,15 @@
 //! ```
 //!
 //! Features: `std` (default; the crate is `no_std` + `alloc` without it, with the same
-//! arithmetic) and `serde` (serialisation of the configuration and state).
+//! arithmetic), `serde` (serialisation of the configuration and state) and `checkpoint`
+//! (a versioned binary format for a whole network, see [`checkpoint`]).
 #![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;
 
 mod activation;
+#[cfg(feature = "checkpoint")]
+pub mod checkpoint;
 mod config;
 mod eligibility;
 mod error;

@@ -1,0 +1,142 @@
+//! Checkpoints: one versioned, compact binary format for a whole network
+//! (configuration, SPEC 1.1 state and the generator), so that a run saved at step t
+//! and loaded continues bit for bit as if never interrupted.
+//!
+//! Layout (little-endian):
+//!
+//! | bytes | field |
+//! |---|---|
+//! | 8 | magic `b"RRLCKPT\0"` |
+//! | 2 | format version ([`FORMAT_VERSION`]) |
+//! | 2 | reserved, 0 |
+//! | 8 | payload length |
+//! | 4 | CRC-32 (IEEE) of the payload |
+//! | n | payload: postcard of (config, state, generator) |
+//!
+//! Truncated, corrupted, wrong-version or wrong-size files are rejected with
+//! [`Error::Checkpoint`] naming the problem; a payload that decodes is still checked by
+//! [`Network::from_parts`] (sizes, masks, sums) before it becomes a network.
+
+use alloc::vec::Vec;
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Error, Network, NetworkConfig, NetworkState, NoiseRng};
+
+/// The first eight bytes of every checkpoint.
+pub const MAGIC: [u8; 8] = *b"RRLCKPT\0";
+/// The format version this build writes and reads.
+pub const FORMAT_VERSION: u16 = 1;
+const HEADER: usize = 8 + 2 + 2 + 8 + 4;
+
+#[derive(Serialize, Deserialize)]
+struct Payload {
+    config: NetworkConfig,
+    state: NetworkState,
+    rng: [u8; 32],
+    rng_spare: Option<u32>,
+}
+
+/// Encode a network as checkpoint bytes.
+pub fn encode(net: &Network) -> Vec<u8> {
+    let (rng, rng_spare) = net.rng().to_state();
+    let payload = Payload {
+        config: *net.config(),
+        state: net.state().clone(),
+        rng,
+        rng_spare,
+    };
+    // Serialising plain data into a Vec cannot fail.
+    let body = postcard::to_allocvec(&payload).unwrap_or_default();
+    let mut out = Vec::with_capacity(HEADER + body.len());
+    out.extend_from_slice(&MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&0u16.to_le_bytes());
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    out.extend_from_slice(&crc32(&body).to_le_bytes());
+    out.extend_from_slice(&body);
+    out
+}
+
+/// Decode checkpoint bytes into a network, checking everything on the way.
+pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
+    let bad = |problem| Err(Error::Checkpoint { problem });
+    if bytes.len() < MAGIC.len() || bytes[..MAGIC.len()] != MAGIC {
+        return bad("not an rrl checkpoint (bad magic number)");
+    }
+    if bytes.len() < HEADER {
+        return bad("truncated header");
+    }
+    let version = u16::from_le_bytes([bytes[8], bytes[9]]);
+    if version != FORMAT_VERSION {
+        return bad("unsupported format version (this build reads version 1)");
+    }
+    if bytes[10] != 0 || bytes[11] != 0 {
+        return bad("reserved header bytes are not zero");
+    }
+    let mut len = [0u8; 8];
+    len.copy_from_slice(&bytes[12..20]);
+    let len = u64::from_le_bytes(len);
+    let mut crc = [0u8; 4];
+    crc.copy_from_slice(&bytes[20..24]);
+    let body = &bytes[HEADER..];
+    if (body.len() as u64) < len {
+        return bad("truncated payload");
+    }
+    if (body.len() as u64) > len {
+        return bad("trailing bytes after the payload");
+    }
+    if crc32(body) != u32::from_le_bytes(crc) {
+        return bad("checksum mismatch (the file is corrupted)");
+    }
+    let Ok(p) = postcard::from_bytes::<Payload>(body) else {
+        return bad("payload does not decode");
+    };
+    Network::from_parts(p.config, p.state, NoiseRng::from_state(p.rng, p.rng_spare))
+}
+
+/// CRC-32 (IEEE 802.3, reflected, as zip and PNG use).
+pub fn crc32(data: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in data {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            let mask = (crc & 1).wrapping_neg();
+            crc = (crc >> 1) ^ (0xEDB8_8320 & mask);
+        }
+    }
+    !crc
+}
+
+/// Write `bytes` to `path` atomically: a temporary file beside it is written,
+/// flushed to disk and renamed over `path`, so a crash mid-save leaves the previous
+/// file intact.
+#[cfg(feature = "std")]
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crc32_of_the_standard_check_string() {
+        assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
+    }
+}
