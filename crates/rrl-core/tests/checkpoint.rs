@@ -38,9 +38,7 @@ fn corrupt(f: impl Fn(&mut Vec<u8>)) -> Error {
     let net = Network::new(NetworkConfig::with_sizes(5, 20, 3), 1).unwrap();
     let mut bytes = checkpoint::encode(&net);
     f(&mut bytes);
-    checkpoint::decode(&bytes)
-        .err()
-        .expect("a bad checkpoint was accepted")
+    checkpoint::decode(&bytes).expect_err("a bad checkpoint was accepted")
 }
 
 fn problem(e: Error) -> &'static str {
