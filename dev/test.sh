@@ -8,7 +8,7 @@ step() { printf '\n==> %s\n' "$*"; }
 
 step "Python tools"
 python3 -m pip install -q --disable-pip-version-check --root-user-action=ignore \
-  "numpy>=1.24" "gymnasium>=1.0" "pandas>=2.0" "pyarrow>=14" "pydantic>=2.5" "matplotlib>=3.7" "tqdm>=4.60" "pytest>=8" "hypothesis>=6" "ruff>=0.6" "mypy>=1.10" "maturin>=1.9,<2"
+  "numpy>=1.24" "gymnasium>=1.0" "pandas>=2.0" "pyarrow>=14" "pydantic>=2.5" "matplotlib>=3.7" "tqdm>=4.60" "pytest>=8" "hypothesis>=6" "ruff>=0.6" "mypy>=1.10" "types-tqdm" "maturin>=1.9,<2"
 
 step "Rust: format, lints"
 cargo fmt --all -- --check

@@ -65,6 +65,7 @@ def test_every_core_error_maps_to_a_named_class() -> None:
         "InvalidInput",
         "InvalidState",
         "NumericalError",
+        "CheckpointError",
     }
     assert "RrlError" not in kinds.values(), "a core error falls back to the base class"
     for name in kinds.values():

@@ -8,14 +8,47 @@ The learning controller of Fagg, Lotspeich, Hoff & Bekey in a Rust core:
 >>> a = net.step([0.0] * 22, reward=0.8)
 >>> sorted(net.last_step())
 ['action', 'f', 'g', 'prediction', 'r_internal', 'votes', 'winners', 'z']
+
+The simulated car is a Gymnasium env, registered on import as ``rrl/CarSonar-v0``:
+
+>>> import gymnasium as gym
+>>> env = gym.make("rrl/CarSonar-v0", arena="lab")
+>>> obs, info = env.reset(seed=0)
+>>> a = net.step(obs)
 """
 
 from __future__ import annotations
 
-from ._rrl import PARAMETER_NAMES, STATE_KEYS, Network, __version__
+import gymnasium as _gym
+
+from ._rrl import (
+    N_ACTIONS,
+    N_RAW,
+    PARAMETER_NAMES,
+    SONAR_NAMES,
+    STATE_KEYS,
+    Arena,
+    Coding,
+    Network,
+    Reading,
+    Snapshot,
+    StepOutcome,
+    Teacher,
+    VecWorld,
+    World,
+    __version__,
+    car_config_names,
+    render,
+    validate_car_config,
+)
 from .config import NetworkConfig
+from .env import ENV_ID, CarEnv
 from .errors import (
+    BlockedPose,
     CheckpointError,
+    FileError,
+    InvalidAction,
+    InvalidArena,
     InvalidConfig,
     InvalidInput,
     InvalidState,
@@ -23,22 +56,61 @@ from .errors import (
     RrlError,
     ShapeMismatch,
 )
+from .experiment import ExperimentConfig, load_config
+from .runs import Run, load, run
+from .sweep import sweep
+from .vector import CarVectorEnv
 
 ACTIONS: tuple[str, ...] = ("LF", "SF", "RF", "LR", "SR", "RR")
 """SPEC 3's actions, by index: {Left, Straight, Right} x {Forward, Reverse}."""
 
+if ENV_ID not in _gym.registry:
+    _gym.register(
+        id=ENV_ID,
+        entry_point="rrl.env:make_car_env",
+        vector_entry_point="rrl.vector:CarVectorEnv",
+        max_episode_steps=2000,
+    )
+
 __all__ = [
     "ACTIONS",
+    "ENV_ID",
+    "N_ACTIONS",
+    "N_RAW",
     "PARAMETER_NAMES",
+    "SONAR_NAMES",
     "STATE_KEYS",
+    "Arena",
+    "BlockedPose",
+    "CarEnv",
+    "CarVectorEnv",
     "CheckpointError",
+    "Coding",
+    "ExperimentConfig",
+    "FileError",
+    "InvalidAction",
+    "InvalidArena",
     "InvalidConfig",
     "InvalidInput",
     "InvalidState",
     "Network",
     "NetworkConfig",
     "NumericalError",
+    "Reading",
     "RrlError",
+    "Run",
     "ShapeMismatch",
+    "Snapshot",
+    "StepOutcome",
+    "Teacher",
+    "VecWorld",
+    "World",
     "__version__",
+    "car_config_names",
+    "load",
+    "load_config",
+    "render",
+    "run",
+    "sweep",
+    "validate_car_config",
 ]

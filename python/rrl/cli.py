@@ -1,18 +1,145 @@
-"""The ``rrl`` command line. ``rrl demo`` runs the self-contained demo."""
+"""The ``rrl`` command line: ``rrl run | sweep | plot | reproduce | demo``.
+
+Every command prints what it wrote; ``rrl COMMAND --help`` explains its options.
+Configs are the TOML files of ``experiments/`` (or a shipped name: ``collision``,
+``exploration``, ``policies``, ``staged``); ``--set section.field=value`` overrides
+any field, e.g. ``--set network.alpha=0.2 --set arena.name=lab``.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from . import __version__
+from .errors import RrlError
+
+EPILOG = """examples:
+  rrl demo                                     learn collision avoidance in `room`, write figures
+  rrl run collision --seed 3 --out runs/c3     one run of experiments/collision.toml
+  rrl run experiments/exploration.toml --set network.alpha=0.2
+  rrl sweep policies --seeds 20                policies 1, 2, 3A, 3B, 20 seeds each
+  rrl sweep collision --seeds 10 --grid network.alpha=0.05,0.1,0.2
+  rrl plot runs/c3                             figures of a run (or of a sweep folder)
+  rrl reproduce --out reports/paper            the paper's experiments beside its numbers
+"""
 
 
-def _demo(args: argparse.Namespace) -> int:
-    from . import demo
+def _add_config(p: argparse.ArgumentParser) -> None:
+    p.add_argument("config", help="experiment TOML file, or a shipped name (collision, ...)")
+    p.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="SECTION.FIELD=VALUE",
+        help="override a config field (repeatable), e.g. network.alpha=0.2",
+    )
+    p.add_argument("--steps", type=int, help="control steps (overrides the config)")
 
-    demo.main(steps=args.steps, seed=args.seed, block=args.block)
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .experiment import parse_sets
+    from .runs import run, summarize
+
+    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
+    r = run(args.config, seed=args.seed, steps=args.steps, **overrides)
+    out = Path(args.out or f"runs/{r.config.name}-seed{r.config.seed}")
+    r.save(out)
+    s = summarize(r.metrics)
+    print(
+        f"{r.config.name}: {len(r.metrics)} steps in {r.wall_time * 1e3:.0f} ms; "
+        f"mean reward {s['mean_reward']:+.3f}, last 200 steps {s['final_reward']:+.3f}, "
+        f"hit rate last 200 {s['final_hit_rate']:.1%}"
+    )
+    if not args.no_plots:
+        _plot_run(out, gif=args.gif)
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .experiment import parse_sets
+    from .sweep import parse_grid, sweep
+
+    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
+    grid = parse_grid(args.grid) if args.grid else None
+    out = Path(args.out or f"runs/sweep-{Path(args.config).stem}")
+    frame = sweep(
+        args.config,
+        seeds=args.seeds,
+        grid=grid,
+        out=out,
+        workers=args.workers,
+        backend=args.backend,
+        ray_address=args.ray_address,
+        progress=not args.quiet,
+        steps=args.steps,
+        **overrides,
+    )
+    cols = ["mean_reward", "final_reward", "final_hit_rate"]
+    print(frame.groupby("variant")[cols].mean().to_string(float_format=lambda v: f"{v:+.3f}"))
+    print(f"wrote {out} ({len(frame)} runs; summary.csv)")
+    return 0
+
+
+def _plot_run(path: Path, gif: bool = False) -> list[Path]:
+    from . import plots
+    from .runs import load
+
+    r = load(path)
+    world = r.world()
+    arena = world.arena
+    written = plots.save_all(
+        r.metrics,
+        r.network.state(),
+        arena.obstacles(),
+        arena.bounds,
+        path / "figures",
+        g_history=r.g,
+        gif=gif,
+    )
+    return list(written.values())
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from . import plots
+    from .sweep import load_metrics
+
+    path = Path(args.path)
+    if (path / "config.json").exists():
+        written = _plot_run(path, gif=args.gif)
+    else:
+        metrics = load_metrics(path)
+        out = Path(args.out or path / "figures")
+        out.mkdir(parents=True, exist_ok=True)
+        fig_path = out / "reinforcement.png"
+        plots.reinforcement_curves(metrics, path=fig_path, title=path.name)
+        written = [fig_path]
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce
+
+    report = reproduce(Path(args.out), seeds=args.seeds, steps=args.steps, full=args.full)
+    print(f"wrote {report}")
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    if args.synthetic:
+        from . import demo
+
+        demo.main(steps=args.steps, seed=args.seed, block=args.block)
+        return 0
+    from .demo import sim_demo
+
+    sim_demo(steps=args.steps, seed=args.seed, block=args.block, out=Path(args.out))
     return 0
 
 
@@ -21,31 +148,81 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="rrl",
         description="Rapid reinforcement learning of reactive robot controllers "
-        "(Fagg, Lotspeich, Hoff & Bekey).",
+        "(Fagg, Lotspeich, Hoff & Bekey): a teacher gives only rewards and punishments, "
+        "and a simulated radio-controlled car with five sonars and two bumpers learns "
+        "a reactive control policy.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--version", action="version", version=f"rrl {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    r = sub.add_parser("run", help="run one experiment and save its run directory")
+    _add_config(r)
+    r.add_argument("--seed", type=int, help="seed (overrides the config)")
+    r.add_argument("--out", help="run directory (default runs/<name>-seed<seed>)")
+    r.add_argument("--no-plots", action="store_true", help="do not draw the figures")
+    r.add_argument("--gif", action="store_true", help="also write an animated GIF of the car")
+    r.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser("sweep", help="run an experiment over seeds and a parameter grid")
+    _add_config(s)
+    s.add_argument("--seeds", type=int, default=20, help="seeds 0..N-1 per grid point (20)")
+    s.add_argument(
+        "--grid",
+        action="append",
+        metavar="SECTION.FIELD=V1,V2,...",
+        help="a grid axis (repeatable); default: the config's [grid] table",
+    )
+    s.add_argument("--out", help="sweep folder (default runs/sweep-<config>)")
+    s.add_argument("--workers", type=int, help="processes (default: every core)")
+    s.add_argument("--backend", choices=("process", "ray"), default="process")
+    s.add_argument("--ray-address", help="Ray cluster address (default: a local Ray)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=_cmd_sweep)
+
+    pl = sub.add_parser("plot", help="draw the figures of a run or a sweep folder")
+    pl.add_argument("path", help="a run directory or a sweep folder")
+    pl.add_argument("--out", help="where to write (default <path>/figures)")
+    pl.add_argument("--gif", action="store_true", help="also an animated GIF (runs only)")
+    pl.set_defaults(func=_cmd_plot)
+
+    rp = sub.add_parser("reproduce", help="run the paper's experiments and write a report")
+    rp.add_argument("--out", default="reports/paper", help="report folder (reports/paper)")
+    rp.add_argument("--seeds", type=int, default=10, help="seeds per experiment (10)")
+    rp.add_argument("--steps", type=int, default=2000, help="steps per run (2000)")
+    rp.add_argument("--full", action="store_true", help="the full study (more seeds, arenas)")
+    rp.set_defaults(func=_cmd_reproduce)
+
     d = sub.add_parser(
         "demo",
-        help="learn a reactive mapping from synthetic sensor readings and print the curve",
-        description="The network learns which move fits each of four sensed situations "
-        "(open space, front bumper, rear bumper, wall ahead) from +0.8 / -1.0 "
-        "reinforcement alone, and prints its learning curve.",
+        help="learn collision avoidance in `room` and write the figures",
+        description="Runs experiments/collision.toml (policy 3B in the room of the paper's "
+        "Figure 8), prints the learning curve and writes the run directory with figures. "
+        "--synthetic runs the simulator-free demo instead.",
     )
     d.add_argument("--steps", type=int, default=2000, help="control steps (default 2000)")
     d.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     d.add_argument("--block", type=int, default=100, help="steps per curve point (default 100)")
-    d.set_defaults(func=_demo)
+    d.add_argument("--out", default="runs/demo", help="run directory (default runs/demo)")
+    d.add_argument("--synthetic", action="store_true", help="the simulator-free demo")
+    d.set_defaults(func=_cmd_demo)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rrl`` command."""
     args = parser().parse_args(argv)
-    if getattr(args, "steps", 1) <= 0 or getattr(args, "block", 1) <= 0:
-        print("rrl: --steps and --block must be positive", file=sys.stderr)
-        return 2
-    code: int = args.func(args)
+    for name in ("steps", "block", "seeds"):
+        value = getattr(args, name, None)
+        if value is not None and value <= 0:
+            print(f"rrl: --{name} must be positive", file=sys.stderr)
+            return 2
+    try:
+        code: int = args.func(args)
+    except RrlError as e:
+        print(f"rrl: {e}", file=sys.stderr)
+        return 1
     return code
 
 

@@ -17,6 +17,7 @@ is the mean reward per block of steps; a random policy earns about -0.06.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -105,3 +106,34 @@ def main(steps: int = 2000, seed: int = 0, block: int = 100) -> DemoResult:
         ok = float(np.mean(result.rewards[-block * 5 :][late] > 0)) if late.any() else float("nan")
         print(f"  last {block * 5} steps, {name:13s}: {ok:6.1%} fitting moves")
     return result
+
+
+def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | None = None) -> Path:
+    """The main demo: collision avoidance (policy 3B) in the simulated room of the
+    paper's Figure 8. Prints the learning curve and the hit rate, writes the run
+    directory with its figures, and returns its path."""
+    from .runs import run
+
+    r = run("collision", seed=seed, steps=steps)
+    m = r.metrics
+    print(f"rrl demo: collision avoidance in `room`, policy 3B, seed {seed}, {steps} steps")
+    print(f"(ran in {r.wall_time * 1e3:.0f} ms; reward: hit -1.0, otherwise +0.8)")
+    print(f"{'steps':>13s}  {'reward':>7s} {'R-prime':>7s}  hits")
+    for start in range(0, len(m) - block + 1, block):
+        part = m.iloc[start : start + block]
+        reward, r_int = float(part["reward"].mean()), float(part["r_internal"].mean())
+        bar = "#" * round((reward + 1.0) / 1.8 * 30)
+        print(
+            f"{start:5d}-{start + block - 1:5d}  {reward:+.3f} {r_int:+.3f}  "
+            f"{int(part['hit'].sum()):3d}  {bar}"
+        )
+    path = r.save(out or Path("runs/demo"))
+    try:
+        from . import plots
+
+        arena = r.world().arena
+        plots.save_all(m, r.network.state(), arena.obstacles(), arena.bounds, path / "figures")
+    except ImportError as e:  # matplotlib missing
+        print(f"(no figures: {e})")
+    print(f"wrote {path} (config.json, metrics.parquet, network.npz, figures/)")
+    return path

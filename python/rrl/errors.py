@@ -5,7 +5,11 @@ fitting built-in (``ValueError``, ``ArithmeticError``) the class subclasses it t
 from __future__ import annotations
 
 __all__ = [
+    "BlockedPose",
     "CheckpointError",
+    "FileError",
+    "InvalidAction",
+    "InvalidArena",
     "InvalidConfig",
     "InvalidInput",
     "InvalidState",
@@ -43,3 +47,20 @@ class NumericalError(RrlError, ArithmeticError):
 
 class CheckpointError(RrlError, ValueError):
     """A checkpoint file is truncated, corrupted, of another version or size."""
+
+
+class InvalidArena(RrlError, ValueError):
+    """An arena file or name that cannot be loaded: a TOML syntax error (the message
+    carries the line and column), a missing or bad field (named), or an unknown name."""
+
+
+class InvalidAction(RrlError, ValueError):
+    """An action outside SPEC 3's ``0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR``."""
+
+
+class BlockedPose(RrlError, ValueError):
+    """A car pose that overlaps a floor obstacle or is not finite."""
+
+
+class FileError(RrlError, OSError):
+    """Reading a file (an arena, a teacher's rules) failed; the message names the path."""

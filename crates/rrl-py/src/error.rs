@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 use rrl_core::Error;
+use rrl_sim::SimError;
 
 /// The Python exception classes, by name in `rrl.errors`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,6 +26,16 @@ pub enum Kind {
     InvalidState,
     /// A computation overflowed (`ArithmeticError`).
     NumericalError,
+    /// An arena file or name that cannot be loaded (`ValueError`).
+    InvalidArena,
+    /// An action index outside `0..6` (`ValueError`).
+    InvalidAction,
+    /// A car pose that overlaps an obstacle or is not finite (`ValueError`).
+    BlockedPose,
+    /// Reading a file failed (`OSError`).
+    FileError,
+    /// A checkpoint that is truncated, corrupted or of another version (`ValueError`).
+    Checkpoint,
 }
 
 impl Kind {
@@ -36,6 +47,11 @@ impl Kind {
             Kind::InvalidInput => "InvalidInput",
             Kind::InvalidState => "InvalidState",
             Kind::NumericalError => "NumericalError",
+            Kind::InvalidArena => "InvalidArena",
+            Kind::InvalidAction => "InvalidAction",
+            Kind::BlockedPose => "BlockedPose",
+            Kind::FileError => "FileError",
+            Kind::Checkpoint => "CheckpointError",
         }
     }
 }
@@ -48,7 +64,24 @@ pub fn kind_of(err: &Error) -> Kind {
         Error::NonFiniteInput { .. } | Error::NonFiniteReward => Kind::InvalidInput,
         Error::InvalidState { .. } => Kind::InvalidState,
         Error::NumericalOverflow { .. } => Kind::NumericalError,
+        Error::Checkpoint { .. } => Kind::Checkpoint,
         // `Error` is non-exhaustive: a variant added later is still an RrlError.
+        _ => Kind::Base,
+    }
+}
+
+/// The one mapping from simulator errors to exception classes.
+pub fn sim_kind_of(err: &SimError) -> Kind {
+    match err {
+        SimError::InvalidConfig { .. } => Kind::InvalidConfig,
+        SimError::InvalidAction(_) => Kind::InvalidAction,
+        SimError::ArenaSyntax(_) | SimError::InvalidArena { .. } => Kind::InvalidArena,
+        SimError::UnknownName { kind: "arena", .. } => Kind::InvalidArena,
+        SimError::UnknownName { .. } => Kind::InvalidConfig,
+        SimError::BlockedPose { .. } => Kind::BlockedPose,
+        SimError::BufferSize { .. } => Kind::ShapeMismatch,
+        SimError::Io(_) => Kind::FileError,
+        // `SimError` is non-exhaustive: a variant added later is still an RrlError.
         _ => Kind::Base,
     }
 }
@@ -73,6 +106,17 @@ pub fn to_py(err: Error) -> PyErr {
     Python::attach(|py| raise(py, kind_of(&err), err.to_string()))
 }
 
+/// Convert a simulator error, keeping its message (which names the field, or
+/// carries the TOML parser's line and column).
+pub fn sim_to_py(err: SimError) -> PyErr {
+    Python::attach(|py| raise(py, sim_kind_of(&err), err.to_string()))
+}
+
+/// As [`sim_to_py`], the message prefixed with `context` (e.g. the file path).
+pub fn sim_to_py_in(context: &str, err: SimError) -> PyErr {
+    Python::attach(|py| raise(py, sim_kind_of(&err), format!("{context}: {err}")))
+}
+
 /// `Result<T, rrl_core::Error>` → `PyResult<T>`.
 pub trait IntoPyResult<T> {
     /// Map the error through [`to_py`].
@@ -83,6 +127,46 @@ impl<T> IntoPyResult<T> for Result<T, Error> {
     fn py(self) -> PyResult<T> {
         self.map_err(to_py)
     }
+}
+
+impl<T> IntoPyResult<T> for Result<T, SimError> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(sim_to_py)
+    }
+}
+
+/// Exposed for the tests: the exception class name each simulator error maps to.
+#[pyfunction]
+pub fn _sim_error_kinds() -> Vec<(String, &'static str)> {
+    let samples = [
+        rrl_sim::CarConfig {
+            speed: -1.0,
+            ..rrl_sim::CarConfig::default()
+        }
+        .validate()
+        .unwrap_err(),
+        SimError::InvalidAction(6),
+        rrl_sim::Arena::from_toml_str("walls = 3").unwrap_err(),
+        rrl_sim::Arena::from_toml_str("").unwrap_err(),
+        rrl_sim::Arena::builtin("nowhere").unwrap_err(),
+        rrl_sim::Teacher::builtin("policy9").unwrap_err(),
+        SimError::BlockedPose {
+            x: 0.0,
+            y: 0.0,
+            heading: 0.0,
+            reason: "the car overlaps an obstacle",
+        },
+        SimError::BufferSize {
+            name: "out",
+            expected: 22,
+            got: 3,
+        },
+        SimError::Io(std::io::Error::from(std::io::ErrorKind::NotFound)),
+    ];
+    samples
+        .iter()
+        .map(|e| (e.to_string(), sim_kind_of(e).name()))
+        .collect()
 }
 
 /// Exposed for the tests: the exception class name each core error maps to.
@@ -109,6 +193,9 @@ pub fn _error_kinds() -> Vec<(String, &'static str)> {
             key: "w_in",
             problem: "negative weight",
         },
+        Error::Checkpoint {
+            problem: "truncated payload",
+        },
     ];
     samples
         .iter()
@@ -118,5 +205,6 @@ pub fn _error_kinds() -> Vec<(String, &'static str)> {
 
 /// Register the error helpers.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(_error_kinds, m)?)
+    m.add_function(wrap_pyfunction!(_error_kinds, m)?)?;
+    m.add_function(wrap_pyfunction!(_sim_error_kinds, m)?)
 }

@@ -20,6 +20,11 @@ pub struct PyNetwork {
 }
 
 impl PyNetwork {
+    /// The core network, for other bindings (the closed loop).
+    pub(crate) fn inner_mut(&mut self) -> &mut Network {
+        &mut self.inner
+    }
+
     fn with_inputs<R>(
         &mut self,
         py: Python<'_>,
@@ -163,7 +168,7 @@ impl PyNetwork {
 
     /// Number of feature detectors.
     #[getter]
-    fn n_features(&self) -> usize {
+    pub(crate) fn n_features(&self) -> usize {
         self.inner.config().n_features
     }
 
@@ -171,6 +176,59 @@ impl PyNetwork {
     #[getter]
     fn n_actions(&self) -> usize {
         self.inner.config().n_actions
+    }
+
+    /// Save a checkpoint (config, state and generator; SPEC 1.1 plus the noise stream)
+    /// to `path`, atomically: a crash mid-save leaves the previous file intact.
+    fn save(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let bytes = rrl_core::checkpoint::encode(&self.inner);
+        rrl_core::checkpoint::write_atomic(&path, &bytes).map_err(|e| {
+            let msg = format!("cannot write checkpoint {}: {e}", path.display());
+            raise(py, Kind::FileError, msg)
+        })
+    }
+
+    /// Load a checkpoint written by `save` (or by the onboard controller). Truncated,
+    /// corrupted, wrong-version or wrong-size files raise `CheckpointError`.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let bytes = std::fs::read(&path).map_err(|e| {
+            raise(
+                py,
+                Kind::FileError,
+                format!("cannot read checkpoint {}: {e}", path.display()),
+            )
+        })?;
+        let inner = rrl_core::checkpoint::decode(&bytes).map_err(|e| {
+            raise(
+                py,
+                crate::error::kind_of(&e),
+                format!("{}: {e}", path.display()),
+            )
+        })?;
+        let n_in = inner.config().n_inputs;
+        Ok(Self {
+            inner,
+            seed: 0,
+            buf: Vec::with_capacity(n_in),
+        })
+    }
+
+    /// The checkpoint as bytes (what `save` writes).
+    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
+        pyo3::types::PyBytes::new(py, &rrl_core::checkpoint::encode(&self.inner))
+    }
+
+    /// A network from checkpoint bytes.
+    #[staticmethod]
+    fn from_bytes(data: &[u8]) -> PyResult<Self> {
+        let inner = rrl_core::checkpoint::decode(data).py()?;
+        let n_in = inner.config().n_inputs;
+        Ok(Self {
+            inner,
+            seed: 0,
+            buf: Vec::with_capacity(n_in),
+        })
     }
 
     /// An independent copy (same state and generator: it continues identically).

@@ -66,10 +66,25 @@ impl RandomArenaParams {
     }
 }
 
+/// Draws per obstacle before [`Arena::random`] gives up (the clear disc may leave no
+/// room for an obstacle that large).
+const PLACE_TRIES: usize = 10_000;
+
+fn cannot_place(field: &str, placed: usize) -> SimError {
+    SimError::config(
+        field,
+        format!(
+            "placed only {placed} clear of the centre disc; make the room larger, \
+             the obstacles smaller or clear_radius smaller"
+        ),
+    )
+}
+
 impl Arena {
     /// A random arena from `seed`: walls around `width × height`, boxes and legs
     /// placed uniformly but outside a clear disc at the centre, where the fixed
-    /// start pose is; plus a start region over the whole floor.
+    /// start pose is; plus a start region over the whole floor. Fails (naming
+    /// `n_boxes` or `n_legs`) when the obstacles cannot be placed outside the disc.
     pub fn random(seed: u64, params: &RandomArenaParams) -> Result<Self, SimError> {
         params.validate()?;
         let mut rng = seeded(seed);
@@ -92,7 +107,12 @@ impl Arena {
             (dx * dx + dy * dy).sqrt() > params.clear_radius + r
         };
         let mut placed = 0;
+        let mut tries = 0;
         while placed < params.n_boxes {
+            tries += 1;
+            if tries > PLACE_TRIES * (params.n_boxes + 1) {
+                return Err(cannot_place("n_boxes", placed));
+            }
             let size = [
                 uniform_in(&mut rng, params.box_size[0], params.box_size[1]),
                 uniform_in(&mut rng, params.box_size[0], params.box_size[1]),
@@ -119,7 +139,12 @@ impl Arena {
             }
         }
         placed = 0;
+        tries = 0;
         while placed < params.n_legs {
+            tries += 1;
+            if tries > PLACE_TRIES * (params.n_legs + 1) {
+                return Err(cannot_place("n_legs", placed));
+            }
             let radius = uniform_in(&mut rng, params.leg_radius[0], params.leg_radius[1]);
             let center = [
                 uniform_in(&mut rng, radius, w - radius),

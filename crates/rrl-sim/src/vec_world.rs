@@ -83,6 +83,31 @@ impl VecWorld {
         Ok(())
     }
 
+    /// As [`VecWorld::step`], but only the worlds with `active[i]` move (for a
+    /// vector env's autoreset); the others' actions are ignored and their outcomes
+    /// left as they are. The active worlds' actions are checked first.
+    pub fn step_active(
+        &mut self,
+        actions: &[usize],
+        active: &[bool],
+        outcomes: &mut [StepOutcome],
+    ) -> Result<(), SimError> {
+        check_len("actions", self.worlds.len(), actions.len())?;
+        check_len("active", self.worlds.len(), active.len())?;
+        check_len("outcomes", self.worlds.len(), outcomes.len())?;
+        let mut live = actions.iter().zip(active).filter(|(_, on)| **on);
+        if let Some((a, _)) = live.find(|(a, _)| **a >= crate::config::N_ACTIONS) {
+            return Err(SimError::InvalidAction(*a));
+        }
+        let worlds = self.worlds.iter_mut().zip(actions).zip(active);
+        for (((w, a), on), o) in worlds.zip(outcomes) {
+            if *on {
+                *o = w.step(*a)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Codes every world's last reading into `out` (`len() * coding.n_inputs()`, row per world).
     pub fn encode(&self, coding: &Coding, out: &mut [f32]) -> Result<(), SimError> {
         let n = coding.n_inputs();

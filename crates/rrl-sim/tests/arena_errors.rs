@@ -118,3 +118,16 @@ fn from_path_reads_files_and_reports_io_errors() {
     ));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn random_arena_that_cannot_fit_its_boxes_fails_instead_of_hanging() {
+    let params = rrl_sim::RandomArenaParams {
+        width: 1.0,
+        height: 1.0,
+        box_size: [0.5, 0.8],
+        clear_radius: 0.5,
+        ..Default::default()
+    };
+    let err = rrl_sim::Arena::random(0, &params).unwrap_err();
+    assert!(err.to_string().contains("n_boxes"), "{err}");
+}

@@ -195,6 +195,28 @@ fn vec_world_steps_like_single_worlds() {
     assert!(v.step(&[0, 1, 6], &mut outcomes).is_err());
 }
 
+#[test]
+fn vec_world_step_active_leaves_inactive_worlds_alone() {
+    let arena = Arena::builtin("room").unwrap();
+    let mut v = rrl_sim::VecWorld::new(&arena, CarConfig::default(), 2, 3).unwrap();
+    let mut single = World::new(&arena, CarConfig::default(), 3).unwrap();
+    let parked = v.worlds()[1].snapshot();
+    let mut outcomes = [rrl_sim::StepOutcome::default(); 2];
+    for t in 0..20 {
+        // world 1 is inactive: its (invalid) action is ignored, it does not move
+        v.step_active(&[t % 6, 99], &[true, false], &mut outcomes)
+            .unwrap();
+        assert_eq!(outcomes[0], single.step(t % 6).unwrap());
+        assert_eq!(outcomes[1], rrl_sim::StepOutcome::default());
+    }
+    assert_eq!(v.worlds()[1].snapshot(), parked);
+    assert!(
+        v.step_active(&[6, 0], &[true, true], &mut outcomes)
+            .is_err()
+    );
+    assert!(v.step_active(&[0, 0], &[true], &mut outcomes).is_err());
+}
+
 #[cfg(feature = "serde")]
 #[test]
 fn configs_deserialise_with_defaults_for_missing_fields() {

@@ -1,0 +1,291 @@
+//! `rrl.VecWorld`: N worlds stepped in one call with the GIL released (for vector envs).
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrl_sim::{Coding, N_SONARS, StepOutcome, VecWorld};
+
+use crate::error::{IntoPyResult, Kind, raise};
+use crate::teacher::{PyTeacher, r_to_f64};
+use crate::world::{N_RAW, PyWorld, action_of, raw_into};
+
+/// `VecWorld(num_worlds, arena="room", seed=0, **config)`: `num_worlds` independent
+/// worlds on one arena and config (the keywords of `World`); world `i` is seeded
+/// with `seed + i`, so it runs exactly as `World(arena, seed + i, **config)`.
+#[pyclass(module = "rrl._rrl", name = "VecWorld")]
+pub struct PyVecWorld {
+    inner: VecWorld,
+    coding: Coding,
+    /// The last outcome of each world (a reset gives a still, bump-free one).
+    outcomes: Vec<StepOutcome>,
+    actions: Vec<usize>,
+    active: Vec<bool>,
+}
+
+fn still(w: &rrl_sim::World) -> StepOutcome {
+    let reading = w.reading();
+    StepOutcome {
+        reading,
+        pose: w.pose(),
+        bumper_front: reading.bumper_front,
+        bumper_rear: reading.bumper_rear,
+        hit: reading.hit(),
+        distance_moved: 0.0,
+    }
+}
+
+fn shape_error(py: Python<'_>, name: &str, expected: &[usize], got: &[usize]) -> PyErr {
+    let msg = format!("`{name}` must be a contiguous array of shape {expected:?}, got {got:?}");
+    raise(py, Kind::ShapeMismatch, msg)
+}
+
+fn not_contiguous(py: Python<'_>, name: &str) -> PyErr {
+    let msg = format!("`{name}` must be a C-contiguous array (use np.ascontiguousarray)");
+    raise(py, Kind::ShapeMismatch, msg)
+}
+
+/// Writes `f(row, world index)` into the rows of a contiguous float32 `(n, width)` array.
+fn fill_rows(
+    py: Python<'_>,
+    name: &str,
+    out: &Bound<'_, PyArray2<f32>>,
+    n: usize,
+    width: usize,
+    mut f: impl FnMut(usize, &mut [f32]),
+) -> PyResult<()> {
+    if out.shape() != [n, width] {
+        return Err(shape_error(py, name, &[n, width], out.shape()));
+    }
+    let mut rw = out.try_readwrite()?;
+    let Ok(slice) = rw.as_slice_mut() else {
+        return Err(not_contiguous(py, name));
+    };
+    for (i, row) in slice.chunks_exact_mut(width).enumerate() {
+        f(i, row);
+    }
+    Ok(())
+}
+
+#[pymethods]
+impl PyVecWorld {
+    #[new]
+    #[pyo3(signature = (num_worlds, arena=None, seed=0, **config))]
+    fn new(
+        py: Python<'_>,
+        num_worlds: usize,
+        arena: Option<&Bound<'_, PyAny>>,
+        seed: u64,
+        config: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let room = pyo3::types::PyString::new(py, "room");
+        let (arena, car, coding) = PyWorld::build(py, arena.unwrap_or(room.as_any()), config)?;
+        let inner = VecWorld::new(&arena, car, num_worlds, seed).py()?;
+        let outcomes = inner.worlds().iter().map(still).collect();
+        Ok(Self {
+            inner,
+            coding,
+            outcomes,
+            actions: vec![0; num_worlds],
+            active: vec![true; num_worlds],
+        })
+    }
+
+    /// Number of worlds.
+    pub fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Number of worlds.
+    #[getter]
+    fn num_worlds(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Length of a coded observation row.
+    #[getter]
+    fn n_inputs(&self) -> usize {
+        self.coding.n_inputs()
+    }
+
+    /// Resets every world (world `i` re-seeded with `seed + i` when `seed` is given).
+    #[pyo3(signature = (seed=None))]
+    fn reset(&mut self, seed: Option<u64>) -> PyResult<()> {
+        let mut readings = vec![rrl_sim::Reading::default(); self.inner.len()];
+        self.inner.reset(seed, &mut readings).py()?;
+        self.outcomes = self.inner.worlds().iter().map(still).collect();
+        Ok(())
+    }
+
+    /// Resets world `index` alone (re-seeded with `seed` when given, else continuing
+    /// its own generator).
+    #[pyo3(signature = (index, seed=None))]
+    fn reset_world(&mut self, py: Python<'_>, index: usize, seed: Option<u64>) -> PyResult<()> {
+        let n = self.inner.len();
+        let Some(w) = self.inner.worlds_mut().get_mut(index) else {
+            let msg = format!("world index {index} out of range 0..{n}");
+            return Err(raise(py, Kind::ShapeMismatch, msg));
+        };
+        w.reset(seed);
+        self.outcomes[index] = still(w);
+        Ok(())
+    }
+
+    /// Steps world `i` with `actions[i]`, only where `active[i]` (default: all), with
+    /// the GIL released. When `teacher` and `rewards` (float64, length N) are given,
+    /// writes each active world's R into `rewards` and 0 for the others. All actions
+    /// are checked first (`InvalidAction`): on error no world has moved.
+    #[pyo3(signature = (actions, active=None, teacher=None, rewards=None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        actions: &Bound<'_, PyAny>,
+        active: Option<Vec<bool>>,
+        teacher: Option<PyRef<'_, PyTeacher>>,
+        rewards: Option<Bound<'_, PyArray1<f64>>>,
+    ) -> PyResult<()> {
+        let n = self.inner.len();
+        match active {
+            Some(a) if a.len() != n => return Err(shape_error(py, "active", &[n], &[a.len()])),
+            Some(a) => self.active = a,
+            None => self.active.iter_mut().for_each(|a| *a = true),
+        }
+        self.read_actions(py, actions)?;
+        let (inner, acts, on, outcomes) = (
+            &mut self.inner,
+            &self.actions,
+            &self.active,
+            &mut self.outcomes,
+        );
+        py.detach(|| inner.step_active(acts, on, outcomes)).py()?;
+        if let (Some(t), Some(r)) = (teacher, rewards) {
+            if r.len() != n {
+                return Err(shape_error(py, "rewards", &[n], r.shape()));
+            }
+            let mut rw = r.try_readwrite()?;
+            let mut view = rw.as_array_mut();
+            for (i, o) in self.outcomes.iter().enumerate() {
+                view[i] = if self.active[i] {
+                    r_to_f64(t.inner.reinforcement(self.actions[i], &o.reading))
+                } else {
+                    0.0
+                };
+            }
+        }
+        Ok(())
+    }
+
+    /// Codes every world's last reading into `out`, a contiguous float32 array of
+    /// shape `(N, n_inputs)` (no allocation).
+    fn encode(&self, py: Python<'_>, out: Bound<'_, PyArray2<f32>>) -> PyResult<()> {
+        let n_in = self.coding.n_inputs();
+        if out.shape() != [self.inner.len(), n_in] {
+            return Err(shape_error(
+                py,
+                "out",
+                &[self.inner.len(), n_in],
+                out.shape(),
+            ));
+        }
+        let mut rw = out.try_readwrite()?;
+        let Ok(slice) = rw.as_slice_mut() else {
+            return Err(not_contiguous(py, "out"));
+        };
+        self.inner.encode(&self.coding, slice).py()
+    }
+
+    /// Writes every world's raw reading (`bumper_front, bumper_rear`, five ranges in m)
+    /// into `out`, a contiguous float32 array of shape `(N, 7)`.
+    fn read_raw(&self, py: Python<'_>, out: Bound<'_, PyArray2<f32>>) -> PyResult<()> {
+        let worlds = self.inner.worlds();
+        fill_rows(py, "out", &out, worlds.len(), N_RAW, |i, row| {
+            raw_into(&worlds[i].reading(), row);
+        })
+    }
+
+    /// The last outcome of every world as arrays: `pose` (N, 3) float32, `bumper_front`,
+    /// `bumper_rear`, `hit` (N,) bool, `sonar` (N, 5) float32, `distance_moved` (N,)
+    /// float64. A world just reset reports its start: no bump, distance 0.
+    fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let o = &self.outcomes;
+        let d = PyDict::new(py);
+        let pose: Vec<f32> = o
+            .iter()
+            .flat_map(|o| [o.pose.x, o.pose.y, o.pose.heading])
+            .collect();
+        d.set_item("pose", PyArray1::from_vec(py, pose).reshape([o.len(), 3])?)?;
+        let flag = |f: fn(&StepOutcome) -> bool| PyArray1::from_iter(py, o.iter().map(f));
+        d.set_item("bumper_front", flag(|o| o.bumper_front))?;
+        d.set_item("bumper_rear", flag(|o| o.bumper_rear))?;
+        d.set_item("hit", flag(|o| o.hit))?;
+        let sonar: Vec<f32> = o.iter().flat_map(|o| o.reading.sonar).collect();
+        d.set_item(
+            "sonar",
+            PyArray1::from_vec(py, sonar).reshape([o.len(), N_SONARS])?,
+        )?;
+        let dist = o.iter().map(|o| f64::from(o.distance_moved));
+        d.set_item("distance_moved", PyArray1::from_iter(py, dist))?;
+        Ok(d)
+    }
+
+    /// A copy of world `index` as an `rrl.World` (for inspection or rendering).
+    fn world(&self, py: Python<'_>, index: usize) -> PyResult<PyWorld> {
+        let Some(w) = self.inner.worlds().get(index) else {
+            let msg = format!("world index {index} out of range 0..{}", self.inner.len());
+            return Err(raise(py, Kind::ShapeMismatch, msg));
+        };
+        Ok(PyWorld::from_parts(w.clone(), self.coding))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "VecWorld(num_worlds={}, arena={:?})",
+            self.inner.len(),
+            self.inner.worlds()[0].arena().name
+        )
+    }
+}
+
+impl PyVecWorld {
+    /// Checks and stores the actions of the active worlds (0 for the others); an int64
+    /// array is read without a per-element Python call.
+    fn read_actions(&mut self, py: Python<'_>, actions: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.inner.len();
+        let check = |a: i64| match usize::try_from(a) {
+            Ok(a) if a < rrl_sim::N_ACTIONS => Ok(a),
+            _ => {
+                let msg =
+                    format!("invalid action {a}: actions are 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR");
+                Err(raise(py, Kind::InvalidAction, msg))
+            }
+        };
+        if let Ok(arr) = actions.cast::<PyArray1<i64>>() {
+            let ro = arr.try_readonly()?;
+            let view = ro.as_array();
+            if view.len() != n {
+                return Err(shape_error(py, "actions", &[n], &[view.len()]));
+            }
+            for ((slot, a), on) in self.actions.iter_mut().zip(view.iter()).zip(&self.active) {
+                *slot = if *on { check(*a)? } else { 0 };
+            }
+            return Ok(());
+        }
+        let items: Vec<Bound<'_, PyAny>> = actions.try_iter()?.collect::<PyResult<_>>()?;
+        if items.len() != n {
+            return Err(shape_error(py, "actions", &[n], &[items.len()]));
+        }
+        for ((slot, item), on) in self.actions.iter_mut().zip(&items).zip(&self.active) {
+            *slot = if *on { action_of(py, item)? } else { 0 };
+        }
+        Ok(())
+    }
+
+    /// World `index`, if it exists.
+    pub fn world_ref(&self, index: usize) -> Option<&rrl_sim::World> {
+        self.inner.worlds().get(index)
+    }
+}
+
+/// Register `VecWorld`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyVecWorld>()
+}

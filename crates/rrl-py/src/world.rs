@@ -1,0 +1,460 @@
+//! `rrl.World`: one car in an arena, stepped one action at a time, with its
+//! `Reading`, `StepOutcome` and `Snapshot`.
+
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rrl_sim::{Coding, N_SONARS, Pose2, Reading, Snapshot, StepOutcome, World};
+
+use crate::arena::{self, PyArena};
+use crate::car_config;
+use crate::coding::{PyCoding, encode_into};
+use crate::error::{IntoPyResult, Kind, raise};
+
+/// Length of a raw observation: `bumper_front, bumper_rear`, then the five sonar ranges (m).
+pub const N_RAW: usize = 2 + N_SONARS;
+
+/// Writes a reading's raw values (bumpers 0/1, sonar ranges in m) into `out[..N_RAW]`.
+pub fn raw_into(r: &Reading, out: &mut [f32]) {
+    out[0] = f32::from(u8::from(r.bumper_front));
+    out[1] = f32::from(u8::from(r.bumper_rear));
+    out[2..N_RAW].copy_from_slice(&r.sonar);
+}
+
+/// An action from Python: an integer in `0..6`, else `InvalidAction`.
+pub fn action_of(py: Python<'_>, action: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let a: i64 = action.extract().map_err(|_| {
+        let msg = format!(
+            "action must be an integer in 0..6, got {}",
+            action
+                .get_type()
+                .name()
+                .map_or_else(|_| "?".into(), |n| n.to_string())
+        );
+        raise(py, Kind::InvalidAction, msg)
+    })?;
+    match usize::try_from(a) {
+        Ok(a) if a < rrl_sim::N_ACTIONS => Ok(a),
+        _ => {
+            let msg = format!("invalid action {a}: actions are 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR");
+            Err(raise(py, Kind::InvalidAction, msg))
+        }
+    }
+}
+
+/// What the car senses: bumpers (touched during the last step) and sonar ranges (m).
+#[pyclass(module = "rrl._rrl", name = "Reading", frozen)]
+#[derive(Clone, Copy)]
+pub struct PyReading {
+    pub(crate) inner: Reading,
+}
+
+#[pymethods]
+impl PyReading {
+    #[new]
+    #[pyo3(signature = (bumper_front=false, bumper_rear=false, sonar=[3.0; N_SONARS]))]
+    fn new(bumper_front: bool, bumper_rear: bool, sonar: [f32; N_SONARS]) -> Self {
+        Self {
+            inner: Reading {
+                bumper_front,
+                bumper_rear,
+                sonar,
+            },
+        }
+    }
+
+    /// The front half of the car touched an obstacle.
+    #[getter]
+    fn bumper_front(&self) -> bool {
+        self.inner.bumper_front
+    }
+
+    /// The rear half of the car touched an obstacle.
+    #[getter]
+    fn bumper_rear(&self) -> bool {
+        self.inner.bumper_rear
+    }
+
+    /// Ranges (m) of the left, forward, right, up and rear sonars.
+    #[getter]
+    fn sonar(&self) -> (f32, f32, f32, f32, f32) {
+        let [l, f, r, u, b] = self.inner.sonar;
+        (l, f, r, u, b)
+    }
+
+    /// Either bumper touched (SPEC 4's "hit").
+    #[getter]
+    fn hit(&self) -> bool {
+        self.inner.hit()
+    }
+
+    /// `[bumper_front, bumper_rear, left, forward, right, up, rear]` as float32.
+    fn raw<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        let mut v = [0.0; N_RAW];
+        raw_into(&self.inner, &mut v);
+        PyArray1::from_slice(py, &v)
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyReading>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self) -> u64 {
+        let mut h = u64::from(self.inner.bumper_front) | u64::from(self.inner.bumper_rear) << 1;
+        for d in self.inner.sonar {
+            h = h.rotate_left(13) ^ u64::from(d.to_bits());
+        }
+        h
+    }
+
+    fn __repr__(&self) -> String {
+        let r = &self.inner;
+        format!(
+            "Reading(bumper_front={}, bumper_rear={}, sonar={:?})",
+            py_bool(r.bumper_front),
+            py_bool(r.bumper_rear),
+            r.sonar
+        )
+    }
+}
+
+fn py_bool(b: bool) -> &'static str {
+    if b { "True" } else { "False" }
+}
+
+/// Everything one control step reports.
+#[pyclass(module = "rrl._rrl", name = "StepOutcome", frozen)]
+pub struct PyStepOutcome {
+    inner: StepOutcome,
+}
+
+#[pymethods]
+impl PyStepOutcome {
+    /// The reading after the step.
+    #[getter]
+    fn reading(&self) -> PyReading {
+        PyReading {
+            inner: self.inner.reading,
+        }
+    }
+
+    /// The car's pose after the step: `(x, y, heading)` (m, m, rad).
+    #[getter]
+    fn pose(&self) -> (f32, f32, f32) {
+        pose_tuple(self.inner.pose)
+    }
+
+    /// The front bumper touched during the step.
+    #[getter]
+    fn bumper_front(&self) -> bool {
+        self.inner.bumper_front
+    }
+
+    /// The rear bumper touched during the step.
+    #[getter]
+    fn bumper_rear(&self) -> bool {
+        self.inner.bumper_rear
+    }
+
+    /// Either bumper touched during the step.
+    #[getter]
+    fn hit(&self) -> bool {
+        self.inner.hit
+    }
+
+    /// Path length of the body centre during the step (m).
+    #[getter]
+    fn distance_moved(&self) -> f32 {
+        self.inner.distance_moved
+    }
+
+    fn __repr__(&self) -> String {
+        let (x, y, h) = pose_tuple(self.inner.pose);
+        format!(
+            "StepOutcome(pose=({x}, {y}, {h}), hit={}, distance_moved={})",
+            py_bool(self.inner.hit),
+            self.inner.distance_moved
+        )
+    }
+}
+
+fn pose_tuple(p: Pose2) -> (f32, f32, f32) {
+    (p.x, p.y, p.heading)
+}
+
+/// A saved world state (pose, last reading, generator) for `World.restore`.
+#[pyclass(module = "rrl._rrl", name = "Snapshot", frozen)]
+pub struct PySnapshot {
+    inner: Snapshot,
+}
+
+#[pymethods]
+impl PySnapshot {
+    /// The saved pose `(x, y, heading)`.
+    #[getter]
+    fn pose(&self) -> (f32, f32, f32) {
+        pose_tuple(self.inner.pose)
+    }
+
+    /// The saved reading.
+    #[getter]
+    fn reading(&self) -> PyReading {
+        PyReading {
+            inner: self.inner.reading,
+        }
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PySnapshot>()
+            .is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self) -> u64 {
+        u64::from(self.inner.pose.x.to_bits()) << 32 | u64::from(self.inner.pose.y.to_bits())
+    }
+}
+
+/// `World(arena="room", seed=0, **config)`: one car on an arena (an `Arena`, a
+/// shipped name or a file path), with the sensor coding. `config` takes the flat
+/// car/sensor keywords of `car_config_names()` (`speed`, `sonar_noise`, `d_max`,
+/// `units_per_sonar`, `sonars={...}`, ...). Same arena, config and seed give the
+/// same trajectory bit for bit.
+#[pyclass(module = "rrl._rrl", name = "World")]
+pub struct PyWorld {
+    pub(crate) inner: World,
+    pub(crate) coding: Coding,
+    seed: u64,
+}
+
+impl PyWorld {
+    /// Wraps a world and its coding.
+    pub fn from_parts(inner: World, coding: Coding) -> Self {
+        Self {
+            inner,
+            coding,
+            seed: 0,
+        }
+    }
+
+    /// Builds the world and coding from the constructor's arguments.
+    pub fn build(
+        py: Python<'_>,
+        arena: &Bound<'_, PyAny>,
+        config: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<(rrl_sim::Arena, rrl_sim::CarConfig, Coding)> {
+        let (car, coding) = car_config::from_kwargs(py, config)?;
+        let arena = arena::resolve(arena)?;
+        Ok((arena, car, coding))
+    }
+}
+
+#[pymethods]
+impl PyWorld {
+    #[new]
+    #[pyo3(signature = (arena=None, seed=0, **config))]
+    fn new(
+        py: Python<'_>,
+        arena: Option<&Bound<'_, PyAny>>,
+        seed: u64,
+        config: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let room = pyo3::types::PyString::new(py, "room");
+        let (arena, car, coding) = Self::build(py, arena.unwrap_or(room.as_any()), config)?;
+        let inner = World::new(&arena, car, seed).py()?;
+        Ok(Self {
+            inner,
+            coding,
+            seed,
+        })
+    }
+
+    /// Puts the car at a start drawn with the world's generator (re-seeded first when
+    /// `seed` is given) and returns the reading there (bumpers clear).
+    #[pyo3(signature = (seed=None))]
+    fn reset(&mut self, seed: Option<u64>) -> PyReading {
+        if let Some(s) = seed {
+            self.seed = s;
+        }
+        PyReading {
+            inner: self.inner.reset(seed),
+        }
+    }
+
+    /// Holds `action` (`0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR`) for one control step.
+    /// Raises `InvalidAction` for anything else; the world then does not move.
+    fn step(&mut self, py: Python<'_>, action: &Bound<'_, PyAny>) -> PyResult<PyStepOutcome> {
+        let a = action_of(py, action)?;
+        Ok(PyStepOutcome {
+            inner: self.inner.step(a).py()?,
+        })
+    }
+
+    /// The car's pose `(x, y, heading)` (m, m, rad in (-pi, pi]).
+    #[getter]
+    fn pose(&self) -> (f32, f32, f32) {
+        pose_tuple(self.inner.pose())
+    }
+
+    /// Moves the car (bumpers cleared, sonars re-read) and returns the new reading;
+    /// raises `BlockedPose` if the car would overlap a floor obstacle.
+    fn set_pose(&mut self, x: f32, y: f32, heading: f32) -> PyResult<PyReading> {
+        Ok(PyReading {
+            inner: self.inner.set_pose(Pose2::new(x, y, heading)).py()?,
+        })
+    }
+
+    /// The last reading (of the last reset, step or set_pose).
+    #[getter]
+    fn reading(&self) -> PyReading {
+        PyReading {
+            inner: self.inner.reading(),
+        }
+    }
+
+    /// Saves pose, reading and generator state.
+    fn snapshot(&self) -> PySnapshot {
+        PySnapshot {
+            inner: self.inner.snapshot(),
+        }
+    }
+
+    /// Restores a snapshot of this (or an identically built) world.
+    fn restore(&mut self, snapshot: PyRef<'_, PySnapshot>) {
+        self.inner.restore(&snapshot.inner);
+    }
+
+    /// The last reading coded for the network (SPEC 2), written into `out` when given
+    /// (a contiguous float32 array of length `n_inputs`; no allocation), else a new array.
+    #[pyo3(signature = (out=None))]
+    fn encode<'py>(
+        &self,
+        py: Python<'py>,
+        out: Option<Bound<'py, PyArray1<f32>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        encode_into(py, &self.coding, &self.inner.reading(), out)
+    }
+
+    /// The last reading raw: `[bumper_front, bumper_rear, left, forward, right, up, rear]`
+    /// (0/1, then metres), written into `out` when given (float32, length 7).
+    #[pyo3(signature = (out=None))]
+    fn read_raw<'py>(
+        &self,
+        py: Python<'py>,
+        out: Option<Bound<'py, PyArray1<f32>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let out = out.unwrap_or_else(|| PyArray1::zeros(py, N_RAW, false));
+        {
+            let mut rw = out.try_readwrite()?;
+            match rw.as_slice_mut() {
+                Ok(s) if s.len() == N_RAW => raw_into(&self.inner.reading(), s),
+                _ => {
+                    let msg = format!("out must be a contiguous float32 array of length {N_RAW}");
+                    return Err(raise(py, Kind::ShapeMismatch, msg));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Length of the coded input vector.
+    #[getter]
+    fn n_inputs(&self) -> usize {
+        self.coding.n_inputs()
+    }
+
+    /// The sensor coding.
+    #[getter]
+    fn coding(&self) -> PyCoding {
+        PyCoding { inner: self.coding }
+    }
+
+    /// The arena (a copy).
+    #[getter]
+    fn arena(&self) -> PyArena {
+        PyArena {
+            inner: self.inner.arena().clone(),
+        }
+    }
+
+    /// The resolved car, sensor and coding config, as keywords (`World(**w.config)`).
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        car_config::to_dict(py, self.inner.config(), &self.coding)
+    }
+
+    /// The seed of the last seeded reset (or of construction).
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Signed clearance (m) of the car at a pose to the nearest floor obstacle,
+    /// capped at `cap`; negative when overlapping.
+    #[pyo3(signature = (x, y, heading, cap=1.0))]
+    fn clearance_at(&self, x: f32, y: f32, heading: f32, cap: f32) -> f32 {
+        self.inner.clearance_at(Pose2::new(x, y, heading), cap)
+    }
+
+    /// World-frame rays `((ox, oy), (dx, dy))` of sonar `s` (0..5) at the current pose.
+    #[allow(clippy::type_complexity)]
+    fn sonar_rays(&self, py: Python<'_>, s: usize) -> PyResult<Vec<((f32, f32), (f32, f32))>> {
+        if s >= N_SONARS {
+            let msg = format!("sonar index {s} out of range 0..{N_SONARS}");
+            return Err(raise(py, Kind::InvalidConfig, msg));
+        }
+        let pair = |p: [f32; 2]| (p[0], p[1]);
+        let rays = self.inner.sonar_rays(s);
+        Ok(rays.into_iter().map(|(o, d)| (pair(o), pair(d))).collect())
+    }
+
+    /// An independent copy (same state and generator: it continues identically).
+    fn copy(&self) -> Self {
+        Self {
+            inner: self.inner.clone(),
+            coding: self.coding,
+            seed: self.seed,
+        }
+    }
+
+    fn __copy__(&self) -> Self {
+        self.copy()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.copy()
+    }
+
+    fn __reduce__(&self, py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+        Err(raise(
+            py,
+            Kind::Base,
+            "rrl.World is not picklable; rebuild it from arena, config and seed".to_string(),
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.pose();
+        format!(
+            "World(arena={:?}, seed={}, pose=({}, {}, {}))",
+            self.inner.arena().name,
+            self.seed,
+            p.x,
+            p.y,
+            p.heading
+        )
+    }
+}
+
+/// Register `World`, `Reading`, `StepOutcome`, `Snapshot`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyWorld>()?;
+    m.add_class::<PyReading>()?;
+    m.add_class::<PyStepOutcome>()?;
+    m.add_class::<PySnapshot>()?;
+    m.add("N_RAW", N_RAW)?;
+    m.add("SONAR_NAMES", rrl_sim::SONAR_NAMES.to_vec())?;
+    m.add("N_ACTIONS", rrl_sim::N_ACTIONS)
+}

@@ -1,0 +1,168 @@
+//! The paper's closed loop, all in Rust: sense → code (SPEC 2) → network step
+//! (SPEC 1.2) → act → teacher (SPEC 4) → the reinforcement goes with the next step.
+//!
+//! One row of the [`Log`] per control step `t`: the action chosen at `t`, what the
+//! network reported while choosing it (`r_internal`, the R' of the learning done at
+//! `t` for the action of `t-1`; `prediction`), the outcome of the action (hit,
+//! bumpers, pose and sonar after it) and the teacher's `reward` for it, which the
+//! network receives at `t+1`.
+
+use rrl_core::Network;
+
+use crate::coding::Coding;
+use crate::config::N_SONARS;
+use crate::error::SimError;
+use crate::schedule::{Progress, Schedule};
+use crate::world::World;
+
+/// Errors of a closed-loop run: the simulator's or the network's.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoopError {
+    /// From the world, the coding or the schedule.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// From the network (input length, overflow, ...).
+    #[error("network: {0}")]
+    Network(#[from] rrl_core::Error),
+}
+
+/// How long to run and when to start an episode anew.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoopConfig {
+    /// Control steps to run.
+    pub steps: usize,
+    /// Put the car back at a start pose (and call `reset_traces`) every this many
+    /// steps; `None` learns continuously, as the paper does.
+    pub episode_steps: Option<usize>,
+    /// Keep G of every step (steps × n_features floats) for activity rasters.
+    pub record_g: bool,
+}
+
+/// The per-step record of a run, one entry per control step in each column.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Log {
+    /// The teacher's R for the action of this step (SPEC 4).
+    pub reward: Vec<f32>,
+    /// R' of this step's learning (eq. 20); 0 on the first step of an episode.
+    pub r_internal: Vec<f32>,
+    /// P_new of this step (B.7).
+    pub prediction: Vec<f32>,
+    /// The action chosen (SPEC 3).
+    pub action: Vec<u8>,
+    /// A bumper touched during the action.
+    pub hit: Vec<bool>,
+    /// The front bumper touched.
+    pub bumper_front: Vec<bool>,
+    /// The rear bumper touched.
+    pub bumper_rear: Vec<bool>,
+    /// Body-centre x after the action (m).
+    pub x: Vec<f32>,
+    /// Body-centre y after the action (m).
+    pub y: Vec<f32>,
+    /// Heading after the action (rad).
+    pub heading: Vec<f32>,
+    /// Sonar ranges after the action (m), `N_SONARS` per step, row-major.
+    pub sonar: Vec<f32>,
+    /// Index of the teacher stage in force.
+    pub stage: Vec<u16>,
+    /// Episode number (0 when learning continuously).
+    pub episode: Vec<u32>,
+    /// Number of local winners (eq. 2) in this step.
+    pub n_winners: Vec<u16>,
+    /// G of every step, row-major steps × n_features (empty unless `record_g`).
+    pub g: Vec<f32>,
+}
+
+impl Log {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            reward: v(),
+            r_internal: v(),
+            prediction: v(),
+            action: Vec::with_capacity(n),
+            hit: Vec::with_capacity(n),
+            bumper_front: Vec::with_capacity(n),
+            bumper_rear: Vec::with_capacity(n),
+            x: v(),
+            y: v(),
+            heading: v(),
+            sonar: Vec::with_capacity(n * N_SONARS),
+            stage: Vec::with_capacity(n),
+            episode: Vec::with_capacity(n),
+            n_winners: Vec::with_capacity(n),
+            g: Vec::new(),
+        }
+    }
+
+    /// Number of steps logged.
+    pub fn len(&self) -> usize {
+        self.action.len()
+    }
+
+    /// Whether nothing was logged.
+    pub fn is_empty(&self) -> bool {
+        self.action.is_empty()
+    }
+}
+
+/// Run the closed loop for `cfg.steps` steps from the world's current reading.
+/// The network and world are left as the run ends (trained, and where the car is).
+pub fn run(
+    world: &mut World,
+    net: &mut Network,
+    coding: &Coding,
+    schedule: &Schedule,
+    cfg: &LoopConfig,
+) -> Result<Log, LoopError> {
+    schedule.validate()?;
+    if cfg.episode_steps == Some(0) {
+        return Err(SimError::config("episode_steps", "must be at least 1").into());
+    }
+    let mut log = Log::with_capacity(cfg.steps);
+    if cfg.record_g {
+        log.g.reserve(cfg.steps * net.config().n_features);
+    }
+    let mut inputs = vec![0.0f32; coding.n_inputs()];
+    coding.encode(&world.reading(), &mut inputs)?;
+    let mut progress = Progress::new(schedule);
+    let mut reward = None;
+    let mut episode = 0u32;
+    for t in 0..cfg.steps {
+        if cfg.episode_steps.is_some_and(|n| t > 0 && t % n == 0) {
+            episode += 1;
+            let reading = world.reset(None);
+            coding.encode(&reading, &mut inputs)?;
+            net.reset_traces();
+            reward = None;
+        }
+        let report = net.step(&inputs, reward)?;
+        let action = report.action;
+        log.r_internal.push(report.r_internal);
+        log.prediction.push(report.prediction);
+        log.n_winners
+            .push(report.winners.iter().filter(|&&w| w).count() as u16);
+        if cfg.record_g {
+            log.g.extend_from_slice(report.g);
+        }
+        let out = world.step(action)?;
+        let teacher = &schedule.stages[progress.stage()].teacher;
+        let r = teacher.reinforcement(action, &out.reading);
+        log.reward.push(r);
+        log.action.push(action as u8);
+        log.hit.push(out.hit);
+        log.bumper_front.push(out.bumper_front);
+        log.bumper_rear.push(out.bumper_rear);
+        log.x.push(out.pose.x);
+        log.y.push(out.pose.y);
+        log.heading.push(out.pose.heading);
+        log.sonar.extend_from_slice(&out.reading.sonar);
+        log.stage.push(progress.stage() as u16);
+        log.episode.push(episode);
+        progress.record(schedule, out.hit);
+        coding.encode(&out.reading, &mut inputs)?;
+        reward = Some(r);
+    }
+    Ok(log)
+}

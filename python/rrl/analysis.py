@@ -1,0 +1,139 @@
+"""Numbers read from a run's metrics, as the paper states its results (SPEC 5).
+
+Each function takes the per-step metrics of one run (a DataFrame with the columns of
+``rrl.runs.COLUMNS``) and returns a number or a flag, so that a behaviour the paper
+describes by eye (circling, bump-and-back-up cycles) is detected from the logs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+FORWARD = (0, 1, 2)
+REVERSE = (3, 4, 5)
+
+
+def running_mean(x: pd.Series, window: int = 50) -> pd.Series:
+    """Trailing mean over ``window`` steps (shorter at the start)."""
+    return x.rolling(window, min_periods=1).mean()
+
+
+def mean_between(metrics: pd.DataFrame, column: str, start: int, stop: int) -> float:
+    """Mean of ``column`` over steps ``start <= step < stop``."""
+    part = metrics[(metrics["step"] >= start) & (metrics["step"] < stop)]
+    return float(part[column].mean()) if len(part) else float("nan")
+
+
+def steps_to_competence(metrics: pd.DataFrame, rate: float = 0.02, window: int = 100) -> int | None:
+    """First step at which the hit rate over the preceding ``window`` steps is below
+    ``rate`` (issue 5's competence: below 2% over 100 steps); ``None`` if never."""
+    hits = metrics["hit"].astype(float).rolling(window).mean()
+    ok = np.flatnonzero((hits < rate).to_numpy())
+    return int(metrics["step"].iloc[ok[0]]) if len(ok) else None
+
+
+def departure_step(metrics: pd.DataFrame, gap: float = 0.1, window: int = 50) -> int | None:
+    """First step at which the running mean of the internal reinforcement R' falls
+    ``gap`` below that of the actual R and stays below for ``window`` steps (the
+    paper: "the internal reinforcement begins to deviate ... at about 100 steps")."""
+    diff = (
+        running_mean(metrics["reward"], window) - running_mean(metrics["r_internal"], window)
+    ).to_numpy()
+    above = diff > gap
+    for t in range(len(above) - window):
+        if above[t : t + window].all():
+            return int(metrics["step"].iloc[t])
+    return None
+
+
+def level_off_step(
+    metrics: pd.DataFrame, column: str = "reward", tol: float = 0.1, window: int = 100
+) -> int | None:
+    """First step after which the running mean of ``column`` stays within ``tol`` of
+    its final value (the paper: "by the 600th time-step, this curve has leveled off")."""
+    rm = running_mean(metrics[column], window).to_numpy()
+    final = rm[-1]
+    outside = np.flatnonzero(np.abs(rm - final) > tol)
+    if len(outside) == 0:
+        return 0
+    last = int(outside[-1]) + 1
+    return int(metrics["step"].iloc[last]) if last < len(rm) else None
+
+
+def first_nonnegative_step(metrics: pd.DataFrame, window: int = 100) -> int | None:
+    """First step from which the running mean reward stays at or above 0 (the paper's
+    exploration: negative average reinforcement for about the first 400 steps)."""
+    rm = running_mean(metrics["reward"], window).to_numpy()
+    negative = np.flatnonzero(rm < 0)
+    if len(negative) == 0:
+        return 0
+    last = int(negative[-1]) + 1
+    return int(metrics["step"].iloc[last]) if last < len(rm) else None
+
+
+def dominant_action(metrics: pd.DataFrame, last: int = 200) -> tuple[int, float]:
+    """The most used action over the last ``last`` steps and its share."""
+    counts = metrics["action"].tail(last).value_counts(normalize=True)
+    return int(counts.index[0]), float(counts.iloc[0])
+
+
+def circling(metrics: pd.DataFrame, last: int = 200, share: float = 0.8) -> bool:
+    """Policy 2's one-move local minimum: a single forward turn (LF or RF) makes up
+    at least ``share`` of the last ``last`` actions."""
+    action, frac = dominant_action(metrics, last)
+    return action in (0, 2) and frac >= share
+
+
+def bump_and_back_up_rate(metrics: pd.DataFrame, last: int = 500) -> float:
+    """Policy 3A's cycles: over the last ``last`` steps, the fraction of front hits
+    followed by a reverse and then a forward move that hits again within 4 steps."""
+    m = metrics.tail(last).reset_index(drop=True)
+    front = np.flatnonzero(m["bumper_front"].to_numpy())
+    if len(front) == 0:
+        return 0.0
+    actions, hits = m["action"].to_numpy(), m["bumper_front"].to_numpy()
+    cycles = 0
+    for t in front:
+        seq = actions[t + 1 : t + 5]
+        rev = np.flatnonzero(np.isin(seq, REVERSE))
+        if len(rev) and hits[t + 2 + rev[0] : t + 6].any():
+            cycles += 1
+    return cycles / len(front)
+
+
+def coverage(
+    metrics: pd.DataFrame, bounds: tuple[tuple[float, float], tuple[float, float]], last: int = 100
+) -> float:
+    """Fraction of the arena's longer side spanned by the car's path over the last
+    ``last`` steps (the paper: "makes use of the entire length of the room")."""
+    (x0, y0), (x1, y1) = bounds
+    m = metrics.tail(last)
+    if (x1 - x0) >= (y1 - y0):
+        return float((m["x"].max() - m["x"].min()) / (x1 - x0))
+    return float((m["y"].max() - m["y"].min()) / (y1 - y0))
+
+
+def iqm(values: np.ndarray) -> float:
+    """Interquartile mean: the mean of the middle 50% (rliable's aggregate)."""
+    v = np.sort(np.asarray(values, dtype=float))
+    v = v[~np.isnan(v)]
+    if len(v) == 0:
+        return float("nan")
+    lo, hi = int(np.floor(0.25 * len(v))), int(np.ceil(0.75 * len(v)))
+    return float(v[lo:hi].mean()) if hi > lo else float(v.mean())
+
+
+def bootstrap_ci(
+    values: np.ndarray, stat: str = "iqm", reps: int = 2000, level: float = 0.95, seed: int = 0
+) -> tuple[float, float]:
+    """Percentile bootstrap interval of the IQM (or mean) over runs."""
+    v = np.asarray(values, dtype=float)
+    v = v[~np.isnan(v)]
+    if len(v) == 0:
+        return float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    f = iqm if stat == "iqm" else (lambda a: float(np.mean(a)))
+    boots = [f(rng.choice(v, size=len(v), replace=True)) for _ in range(reps)]
+    a = (1 - level) / 2
+    return float(np.quantile(boots, a)), float(np.quantile(boots, 1 - a))

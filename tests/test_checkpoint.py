@@ -1,0 +1,65 @@
+"""net.save / Network.load: bit-for-bit continuation, and bad files refused by name."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rrl
+
+
+def drive(net: rrl.Network, start: int, stop: int) -> list[int]:
+    out = []
+    for t in range(start, stop):
+        x = np.random.default_rng(t).uniform(0, 1, net.n_inputs).astype(np.float32)
+        out.append(net.step(x, -1.0 if t % 9 == 0 else 0.8))
+    return out
+
+
+def test_save_load_continue_equals_the_uninterrupted_run(tmp_path: Path) -> None:
+    a = rrl.Network(seed=11)
+    drive(a, 0, 120)
+    a.save(tmp_path / "net.rrl")
+    b = rrl.Network.load(tmp_path / "net.rrl")
+    assert drive(a, 120, 300) == drive(b, 120, 300)
+    for k, v in a.state().items():
+        np.testing.assert_array_equal(b.state()[k], v, err_msg=k)
+    c = rrl.Network.from_bytes(a.to_bytes())
+    assert drive(a, 300, 350) == drive(c, 300, 350)
+
+
+@pytest.mark.parametrize(
+    ("mangle", "match"),
+    [
+        (lambda b: b"XXXX" + b[4:], "magic"),
+        (lambda b: b[:16], "truncated header"),
+        (lambda b: b[:-3], "truncated payload"),
+        (lambda b: b + b"\0", "trailing"),
+        (lambda b: b[:8] + b"\x09\x00" + b[10:], "version"),
+        (lambda b: b[:-5] + bytes([b[-5] ^ 1]) + b[-4:], "checksum"),
+        (lambda b: b"", "magic"),
+    ],
+)
+def test_bad_checkpoints_are_refused(tmp_path: Path, mangle: object, match: str) -> None:
+    good = rrl.Network(n_features=30, seed=1).to_bytes()
+    path = tmp_path / "bad.rrl"
+    path.write_bytes(mangle(good))  # type: ignore[operator]
+    with pytest.raises(rrl.CheckpointError, match=match):
+        rrl.Network.load(path)
+    with pytest.raises(rrl.CheckpointError, match=match):
+        rrl.Network.from_bytes(path.read_bytes())
+
+
+def test_a_failed_save_leaves_the_previous_checkpoint(tmp_path: Path) -> None:
+    net = rrl.Network(seed=2)
+    path = tmp_path / "net.rrl"
+    net.save(path)
+    before = path.read_bytes()
+    with pytest.raises(rrl.FileError, match="cannot write"):
+        net.save(tmp_path / "missing" / "net.rrl")
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["net.rrl"]
+    with pytest.raises(rrl.FileError, match="cannot read"):
+        rrl.Network.load(tmp_path / "nope.rrl")

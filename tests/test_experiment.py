@@ -1,0 +1,96 @@
+"""Experiment configs: validated before anything runs; errors name the field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import rrl
+from rrl import _rrl
+from rrl.experiment import (
+    CarSpec,
+    ExperimentConfig,
+    NetworkSpec,
+    load_config,
+    parse_sets,
+    shipped_experiments,
+)
+
+
+def test_shipped_experiments_load_and_defaults_are_the_papers() -> None:
+    assert {"collision", "exploration", "policies", "staged"} <= set(shipped_experiments())
+    for name in shipped_experiments():
+        cfg = load_config(name)
+        assert cfg.steps >= 1
+    cfg = load_config("collision")
+    paper = _rrl.paper_config()
+    for k, v in NetworkSpec().model_dump().items():
+        assert v == pytest.approx(paper[k], rel=1e-6), k
+    rust_car = _rrl.validate_car_config()
+    for k, v in CarSpec().model_dump().items():
+        assert v == pytest.approx(rust_car[k], rel=1e-6), k
+    assert cfg.n_inputs == 22
+    assert load_config("policies").grid == {
+        "teacher.policy": ["policy1", "policy2", "policy3a", "policy3b"]
+    }
+
+
+def test_every_field_is_documented() -> None:
+    import inspect
+
+    for model in (ExperimentConfig, CarSpec, NetworkSpec):
+        src = inspect.getsource(model)
+        for name in model.model_fields:
+            if name in ("arena", "car", "network", "teacher"):
+                continue
+            after = src.split(f"    {name}:", 1)[1].split("\n", 2)[1]
+            assert after.strip().startswith('"""'), f"{model.__name__}.{name}"
+
+
+BAD = [
+    ({"network": {"alpha": -1.0}}, "`alpha`"),
+    ({"network": {"alhpa": 0.1}}, "network.alhpa"),
+    ({"car": {"speed": -0.3}}, "speed"),
+    ({"steps": 0}, "`steps`"),
+    ({"teacher": {"policy": "policy9"}}, "policy9"),
+    ({"teacher": {"policy": "policy1", "rules": []}}, "only one of"),
+    ({"arena": {"name": "no-such-arena"}}, None),
+    ({"bogus": 1}, "bogus"),
+    ({"grid": {"network.alhpa": [1]}}, "network.alhpa"),
+    ({"teacher": {"stages": [{"policy": "policy3b", "until": {"steps": 0}}]}}, None),
+]
+
+
+@pytest.mark.parametrize(("data", "match"), BAD)
+def test_bad_configs_name_the_field(data: dict[str, object], match: str | None) -> None:
+    with pytest.raises(rrl.RrlError) as info:
+        cfg = load_config(data)
+        rrl.run(cfg, steps=2)  # some errors (arena files, stages) surface at build time
+    if match:
+        assert match in str(info.value)
+
+
+def test_overrides_from_the_command_line(tmp_path: Path) -> None:
+    sets = parse_sets(["network.alpha=0.2", "arena.name=lab", "steps=50"])
+    assert sets == {"network.alpha": 0.2, "arena.name": "lab", "steps": 50}
+    cfg = load_config("collision", **{k.replace(".", "__"): v for k, v in sets.items()})
+    assert (cfg.network.alpha, cfg.arena.name, cfg.steps) == (0.2, "lab", 50)
+    with pytest.raises(rrl.InvalidConfig, match=r"section\.field=value"):
+        parse_sets(["network.alpha"])
+
+
+def test_config_file_errors(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("steps = [\n")
+    with pytest.raises(rrl.InvalidConfig, match=r"bad\.toml"):
+        load_config(bad)
+    with pytest.raises(rrl.InvalidConfig, match="does not exist"):
+        load_config(tmp_path / "missing.toml")
+
+
+def test_relative_arena_paths_are_taken_from_the_config_folder(tmp_path: Path) -> None:
+    (tmp_path / "box.toml").write_text(_rrl.Arena.builtin_source("room"))
+    (tmp_path / "exp.toml").write_text('steps = 20\n[arena]\nname = "box.toml"\n')
+    r = rrl.run(tmp_path / "exp.toml")
+    assert len(r.metrics) == 20

@@ -1,0 +1,57 @@
+"""Sweeps: grid expansion, a 2-worker sweep, resume without redoing runs."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+
+import rrl
+from rrl.sweep import expand_grid, load_metrics, parse_grid, sweep
+
+
+def test_grid_parsing_and_expansion() -> None:
+    g = parse_grid(["network.alpha=0.05,0.1", "teacher.policy=policy2,policy3b"])
+    assert g == {"network.alpha": [0.05, 0.1], "teacher.policy": ["policy2", "policy3b"]}
+    assert len(expand_grid(g)) == 4 and expand_grid({}) == [{}]
+    with pytest.raises(rrl.InvalidConfig):
+        parse_grid(["network.alpha"])
+
+
+def test_two_worker_sweep_and_resume(tmp_path: Path) -> None:
+    out = tmp_path / "sw"
+    frame = sweep(
+        "collision",
+        seeds=2,
+        grid={"network.alpha": [0.05, 0.2]},
+        out=out,
+        workers=2,
+        steps=60,
+        progress=False,
+    )
+    assert len(frame) == 4 and set(frame["seed"]) == {0, 1}
+    assert (out / "summary.csv").exists()
+    runs = sorted(out.glob("*/seed-*/summary.json"))
+    assert len(runs) == 4
+    stamps = {p: p.stat().st_mtime_ns for p in runs}
+    time.sleep(0.01)
+    again = sweep(
+        "collision",
+        seeds=3,
+        grid={"network.alpha": [0.05, 0.2]},
+        out=out,
+        workers=2,
+        steps=60,
+        progress=False,
+    )
+    assert len(again) == 6
+    assert all(p.stat().st_mtime_ns == t for p, t in stamps.items()), "a finished run was redone"
+    m = load_metrics(out)
+    assert set(m["seed"]) == {0, 1, 2} and len(m) == 6 * 60
+
+
+def test_a_bad_grid_fails_before_any_run(tmp_path: Path) -> None:
+    with pytest.raises(rrl.RrlError, match="alpha"):
+        sweep("collision", seeds=1, grid={"network.alpha": [-1.0]}, out=tmp_path, progress=False)
+    assert not list(tmp_path.glob("*/seed-*"))
