@@ -31,5 +31,8 @@ ruff format --check python tests benches
 python3 -m mypy
 python3 -m mypy.stubtest rrl._rrl
 
+step "Python: optional backends the tests exercise (Ray, local)"
+python3 -m pip install -q --disable-pip-version-check --root-user-action=ignore "ray>=2.9"
+
 step "Python: tests"
 python3 -m pytest

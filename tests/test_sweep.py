@@ -55,3 +55,16 @@ def test_a_bad_grid_fails_before_any_run(tmp_path: Path) -> None:
     with pytest.raises(rrl.RrlError, match="alpha"):
         sweep("collision", seeds=1, grid={"network.alpha": [-1.0]}, out=tmp_path, progress=False)
     assert not list(tmp_path.glob("*/seed-*"))
+
+
+def test_ray_backend_gives_the_same_runs_as_the_process_pool(tmp_path: Path) -> None:
+    ray = pytest.importorskip("ray")
+    try:
+        local = sweep("collision", seeds=2, steps=80, out=tmp_path / "p", progress=False)
+        remote = sweep(
+            "collision", seeds=2, steps=80, out=tmp_path / "r", backend="ray", progress=False
+        )
+    finally:
+        ray.shutdown()
+    cols = ["variant", "seed", "mean_reward", "final_hit_rate"]
+    assert local[cols].equals(remote[cols])

@@ -14,6 +14,7 @@ import itertools
 import json
 import multiprocessing
 import os
+import sys
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -98,7 +99,10 @@ def _done(task: Task) -> bool:
 
 
 def _process_pool(todo: list[Task], workers: int) -> Iterator[dict[str, Any]]:
-    ctx = multiprocessing.get_context("spawn")
+    # fork on Linux: fast, and works from a notebook or `python -` (spawn re-imports
+    # the caller's main module, which those do not have); spawn elsewhere.
+    method = "fork" if sys.platform.startswith("linux") else "spawn"
+    ctx = multiprocessing.get_context(method)
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         chunk = max(1, min(16, len(todo) // (workers * 4)))
         yield from pool.map(_execute, todo, chunksize=chunk)
