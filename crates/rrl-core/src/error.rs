@@ -28,6 +28,11 @@ pub enum Error {
     },
     /// The reinforcement is NaN or infinite.
     NonFiniteReward,
+    /// A sensor reading is NaN, infinite or negative (a faulty sensor).
+    InvalidReading {
+        /// The sonar: 0 left, 1 forward, 2 right, 3 up, 4 rear.
+        sonar: usize,
+    },
     /// A quantity computed during the step left the finite range (the step was
     /// refused before it changed any state). Inputs or parameters of extreme
     /// magnitude cause this; the name says which quantity overflowed.
@@ -75,6 +80,12 @@ impl fmt::Display for Error {
                 write!(f, "input element {index} is NaN or infinite")
             }
             Error::NonFiniteReward => write!(f, "reward is NaN or infinite"),
+            Error::InvalidReading { sonar } => {
+                write!(
+                    f,
+                    "sonar {sonar} reading is NaN, infinite or negative (faulty sensor)"
+                )
+            }
             Error::NumericalOverflow { quantity } => write!(
                 f,
                 "`{quantity}` overflowed to a non-finite value; the step was refused \

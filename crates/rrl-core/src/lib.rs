@@ -31,6 +31,7 @@ extern crate alloc;
 mod activation;
 #[cfg(feature = "checkpoint")]
 pub mod checkpoint;
+pub mod coding;
 mod config;
 mod eligibility;
 mod error;

@@ -61,7 +61,9 @@ pub fn kind_of(err: &Error) -> Kind {
     match err {
         Error::InvalidParameter { .. } => Kind::InvalidConfig,
         Error::InputLength { .. } | Error::StateShape { .. } => Kind::ShapeMismatch,
-        Error::NonFiniteInput { .. } | Error::NonFiniteReward => Kind::InvalidInput,
+        Error::NonFiniteInput { .. } | Error::NonFiniteReward | Error::InvalidReading { .. } => {
+            Kind::InvalidInput
+        }
         Error::InvalidState { .. } => Kind::InvalidState,
         Error::NumericalOverflow { .. } => Kind::NumericalError,
         Error::Checkpoint { .. } => Kind::Checkpoint,
@@ -183,6 +185,7 @@ pub fn _error_kinds() -> Vec<(String, &'static str)> {
         },
         Error::NonFiniteInput { index: 0 },
         Error::NonFiniteReward,
+        Error::InvalidReading { sonar: 1 },
         Error::NumericalOverflow { quantity: "z" },
         Error::StateShape {
             key: "w_in",

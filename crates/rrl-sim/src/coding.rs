@@ -1,4 +1,5 @@
-//! Coding of a [`Reading`] into the network's input vector (SPEC 2).
+//! Coding of a [`Reading`] into the network's input vector (SPEC 2), by
+//! [`rrl_core::coding::SensorCoding`] (the same code the robot runs).
 //!
 //! Order: `bumper_front, bumper_rear` (1.0 when touched, else 0.0), then for each
 //! sonar left, forward, right, up, rear, `K` Gaussian units
@@ -70,18 +71,16 @@ impl Coding {
                 got: out.len(),
             });
         }
-        out[0] = f32::from(u8::from(reading.bumper_front));
-        out[1] = f32::from(u8::from(reading.bumper_rear));
-        let step = self.d_max / (self.k - 1) as f32;
-        let sigma = 0.5 * step;
-        let inv = 1.0 / (2.0 * sigma * sigma);
-        for (s, units) in out[2..].chunks_exact_mut(self.k).enumerate() {
-            let d = reading.sonar[s].clamp(0.0, self.d_max);
-            for (k, u) in units.iter_mut().enumerate() {
-                let e = d - k as f32 * step;
-                *u = libm::expf(-(e * e) * inv);
-            }
-        }
-        Ok(())
+        let core = rrl_core::coding::SensorCoding {
+            k: self.k,
+            d_max: self.d_max,
+        };
+        core.encode(
+            reading.bumper_front,
+            reading.bumper_rear,
+            &reading.sonar,
+            out,
+        )
+        .map_err(|e| SimError::config("reading.sonar", e.to_string()))
     }
 }
