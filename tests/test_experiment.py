@@ -39,9 +39,10 @@ def test_shipped_experiments_load_and_defaults_are_the_papers() -> None:
 def test_every_field_is_documented() -> None:
     import inspect
 
-    for model in (ExperimentConfig, CarSpec, NetworkSpec):
+    for model in (ExperimentConfig, CarSpec, rrl.NetworkConfig):
         src = inspect.getsource(model)
-        for name in model.model_fields:
+        names = getattr(model, "model_fields", None) or model.__dataclass_fields__
+        for name in names:
             if name in ("arena", "car", "network", "teacher"):
                 continue
             after = src.split(f"    {name}:", 1)[1].split("\n", 2)[1]

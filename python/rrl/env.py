@@ -73,6 +73,16 @@ def check_obs_mode(obs_mode: str) -> None:
         )
 
 
+def check_max_episode_steps(max_episode_steps: int | None) -> None:
+    """Raise ``InvalidConfig`` unless ``max_episode_steps`` is None or at least 1."""
+    if max_episode_steps is not None and max_episode_steps < 1:
+        from .errors import InvalidConfig
+
+        raise InvalidConfig(
+            f"invalid keyword `max_episode_steps`: must be >= 1 or None, got {max_episode_steps}"
+        )
+
+
 def check_render_mode(render_mode: str | None, modes: list[str]) -> None:
     """Raise for an unknown render mode, or for ``human`` without matplotlib."""
     if render_mode is None or render_mode in modes:
@@ -165,13 +175,7 @@ class CarEnv(gym.Env[Obs, np.int64]):
     ) -> None:
         check_obs_mode(obs_mode)
         check_render_mode(render_mode, self.metadata["render_modes"])
-        if max_episode_steps is not None and max_episode_steps < 1:
-            from .errors import InvalidConfig
-
-            raise InvalidConfig(
-                f"invalid keyword `max_episode_steps`: must be >= 1 or None, "
-                f"got {max_episode_steps}"
-            )
+        check_max_episode_steps(max_episode_steps)
         self.world = World(arena, 0, **config)
         self.teacher = Teacher.load(teacher)
         self.obs_mode = obs_mode

@@ -10,15 +10,17 @@ is made. Errors name the field and the allowed values.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
 from . import _rrl
+from .config import NetworkConfig
 from .errors import InvalidConfig
 
 if sys.version_info >= (3, 11):
@@ -97,46 +99,24 @@ class CarSpec(_Strict):
         return self.model_dump()
 
 
-class NetworkSpec(_Strict):
-    """The network's parameters (SPEC 1, Appendix D). ``n_inputs`` is not set here: it
-    follows from the coding (2 + 5 * units_per_sonar)."""
+def _network_spec() -> type[BaseModel]:
+    """The ``[network]`` table: every field of :class:`rrl.NetworkConfig` (documented
+    there, with the paper's defaults) except the sizes that follow from the coding
+    (``n_inputs`` = 2 + 5 * units_per_sonar) and the actions (6)."""
+    fields: dict[str, Any] = {
+        f.name: (f.type, f.default)
+        for f in dataclasses.fields(NetworkConfig)
+        if f.name not in ("n_inputs", "n_actions")
+    }
+    return create_model("NetworkSpec", __base__=_Strict, **fields)
 
-    n_features: int = 250
-    """Feature detectors in the 1-D field."""
-    neighborhood: int = 5
-    """N: winner-take-all reach (eq. 2), in units."""
-    local_neighborhood: int = 1
-    """N': partial activity near a winner (eq. 3), in units."""
-    gamma: float = 0.35
-    """Activity scale of a winner's neighbours (eq. 3), in [0, 1]."""
-    p_in: float = 0.35
-    """Input-feature connection probability, in [0, 1]."""
-    p_out: float = 1.0
-    """Feature-action connection probability, in [0, 1]."""
-    noise_f: float = 0.05
-    """Feature noise gain (eq. 1)."""
-    noise_a: float = 0.15
-    """Action noise gain (eq. 4)."""
-    scale: float = 4.0
-    """Steepness of the sub-threshold non-linearity (A.1)."""
-    offset: float = 0.05
-    """Sliding threshold offset (A.2)."""
-    alpha: float = 0.1
-    """Learning rate of W (eq. 24)."""
-    alpha_out: float = 0.15
-    """Learning rate of W' (eq. 25)."""
-    tau: float = 1.0
-    """Eligibility time constant of W, in steps (eq. 14); 0 = no memory."""
-    tau_out: float = 1.0
-    """Eligibility time constant of W', in steps (eq. 15)."""
-    lambda_: float = 0.85
-    """Discount of future reinforcement (eq. 20), in [0, 1]."""
-    mu: float = 0.01
-    """Predictor learning rate (B.5)."""
-    upsilon: float = 0.5
-    """Decay of the predictor's trace (B.8), in [0, 1]."""
-    accum_rate: float = 0.05
-    """Rate of weight solidification (eq. 23)."""
+
+if TYPE_CHECKING:
+    NetworkSpec = _Strict
+else:
+    NetworkSpec = _network_spec()
+"""The network's parameters (SPEC 1, Appendix D): ``rrl.NetworkConfig`` without the
+sizes that the coding and the actions fix."""
 
 
 Until = Literal["forever"] | dict[str, Any]

@@ -28,6 +28,7 @@ from ._rrl import N_ACTIONS, N_RAW, Teacher, VecWorld, render
 from .env import (
     ArenaSpec,
     TeacherSpec,
+    check_max_episode_steps,
     check_obs_mode,
     check_render_mode,
     observation_space,
@@ -76,13 +77,7 @@ class CarVectorEnv(VectorEnv[Obs, npt.NDArray[np.int64], npt.NDArray[Any]]):
     ) -> None:
         check_obs_mode(obs_mode)
         check_render_mode(render_mode, self.metadata["render_modes"])
-        if max_episode_steps is not None and max_episode_steps < 1:
-            from .errors import InvalidConfig
-
-            raise InvalidConfig(
-                f"invalid keyword `max_episode_steps`: must be >= 1 or None, "
-                f"got {max_episode_steps}"
-            )
+        check_max_episode_steps(max_episode_steps)
         self.worlds = VecWorld(num_envs, arena, 0, **config)
         self.teacher = Teacher.load(teacher)
         self.num_envs = num_envs
