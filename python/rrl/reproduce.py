@@ -34,7 +34,8 @@ class Claim:
     claim: str
     paper: str
     ours: str
-    matched: bool
+    matched: bool | None
+    """None for a number that is only reported (the paper states no figure)."""
     rule: str
 
 
@@ -119,7 +120,7 @@ def _collision_claims(folder: Path) -> list[Claim]:
             "steps to competence (hit rate < 2% over 100 steps)",
             "(not stated)",
             text,
-            True,
+            None,
             "reported only",
         )
     )
@@ -168,18 +169,22 @@ def _policy_claims(folder: Path) -> list[Claim]:
             "median steps to competence above 3B's",
         )
     )
-    for name, runs in zip(POLICIES, (p1, p2, p3a, p3b), strict=True):
-        hit = float(np.median([m["hit"].tail(200).mean() for m in runs]))
-        out.append(
-            Claim(
-                "1: all policies",
-                f"{name}: hit rate over the last 200 steps",
-                "3B best",
-                f"{hit:.1%}",
-                True,
-                "reported only",
-            )
+    hits = {
+        name: float(np.mean([m["hit"].tail(200).mean() for m in runs]))
+        for name, runs in zip(POLICIES, (p1, p2, p3a, p3b), strict=True)
+    }
+    listed = ", ".join(f"{k} {v:.1%}" for k, v in hits.items())
+    best = min(hits.values())
+    out.append(
+        Claim(
+            "1: all policies",
+            "3B gives the best collision avoidance (mean hit rate, last 200 steps)",
+            "3B best",
+            listed,
+            hits["policy3b"] <= best + 1e-9,
+            "3B's mean hit rate is the lowest (ties count)",
         )
+    )
     return out
 
 
@@ -239,10 +244,8 @@ def _summary_markdown(frame: pd.DataFrame) -> str:
 def _table(claims: list[Claim]) -> str:
     rows = ["| experiment | claim | paper | ours | matched | rule |", "|---|---|---|---|---|---|"]
     for c in claims:
-        rows.append(
-            f"| {c.experiment} | {c.claim} | {c.paper} | {c.ours} | "
-            f"{'yes' if c.matched else '**no**'} | {c.rule} |"
-        )
+        verdict = "—" if c.matched is None else ("yes" if c.matched else "**no**")
+        rows.append(f"| {c.experiment} | {c.claim} | {c.paper} | {c.ours} | {verdict} | {c.rule} |")
     return "\n".join(rows)
 
 
@@ -293,7 +296,7 @@ def reproduce(
 Command: `rrl reproduce --out {out} --seeds {seeds} --steps {steps}{" --full" if full else ""}`.
 Each number is the median over {seeds} seeds (IQR in brackets) of a quantity read from
 the logs by `rrl.analysis`; the rule that decides "matched" is in the last column.
-The runs behind every number are in `runs/`.
+The runs behind every number are in `runs/` (not committed; the command above recreates them bit for bit).
 
 {_table(claims)}
 
