@@ -12,7 +12,9 @@ from rrl import _rrl
 @pytest.mark.parametrize(
     ("params", "exc", "match"),
     [
-        ({"alpha": -0.1}, rrl.InvalidConfig, "`alpha`: must be finite and >= 0"),
+        ({"alpha": -0.1}, rrl.InvalidConfig, r"`alpha`: must be finite and in \[0, 1000\]"),
+        ({"mu": 1e4}, rrl.InvalidConfig, "`mu`"),
+        ({"n_features": 10**12}, rrl.InvalidConfig, "n_inputs \\* n_features <= 2\\^28"),
         ({"gamma": 1.5}, rrl.InvalidConfig, "`gamma`: must be in \\[0, 1\\]"),
         ({"lambda_": 2.0}, rrl.InvalidConfig, "`lambda_`"),
         ({"p_in": -0.01}, rrl.InvalidConfig, "`p_in`"),
@@ -41,7 +43,8 @@ def test_bad_parameters_name_themselves(params: dict[str, object], exc: type, ma
         (np.zeros(22), float("nan"), rrl.InvalidInput, "reward"),
         (np.zeros(22), 1e300, rrl.InvalidInput, "reward"),
         ("not numbers", None, rrl.InvalidInput, "sequence of numbers"),
-        (np.full(22, np.finfo(np.float32).max), None, rrl.NumericalError, "`z` overflowed"),
+        (np.full(22, np.finfo(np.float32).max), None, rrl.InvalidInput, "exceeds 1e6"),
+        (np.zeros(22), 1e7, rrl.InvalidInput, "reward exceeds"),
     ],
 )
 def test_bad_inputs_raise_and_change_nothing(
@@ -70,3 +73,28 @@ def test_every_core_error_maps_to_a_named_class() -> None:
     assert "RrlError" not in kinds.values(), "a core error falls back to the base class"
     for name in kinds.values():
         assert issubclass(getattr(rrl, name), rrl.RrlError)
+
+
+def test_a_diverging_predictor_is_refused_and_the_state_stays_valid() -> None:
+    # Inputs far outside the coded range [0, 1] (e.g. raw ranges in mm) make the TD
+    # predictor diverge: the step that would overflow is refused, nothing is corrupted.
+    net = rrl.Network(seed=0)
+    x = np.full(22, 3e3, np.float32)
+    raised = False
+    for t in range(200):
+        try:
+            net.step(x, 0.8 if t % 2 else -1.0)
+        except rrl.NumericalError as e:
+            assert "diverged" in str(e)
+            raised = True
+            break
+    assert raised, "the predictor did not diverge on inputs of 3e3"
+    s = net.state()
+    for k, v in s.items():
+        assert np.isfinite(v).all(), k
+    net.set_state(s)  # still a valid state
+    # The diverged predictor keeps refusing (R' is huge for any input) without change.
+    with pytest.raises(rrl.NumericalError):
+        net.step(np.zeros(22, np.float32), 0.8)
+    for k, v in net.state().items():
+        np.testing.assert_array_equal(v, s[k], err_msg=k)

@@ -29,7 +29,8 @@ def test_shipped_experiments_load_and_defaults_are_the_papers() -> None:
         assert v == pytest.approx(paper[k], rel=1e-6), k
     rust_car = _rrl.validate_car_config()
     for k, v in CarSpec().model_dump().items():
-        assert v == pytest.approx(rust_car[k], rel=1e-6), k
+        expected = rust_car["d_max"] if k == "sonar_d_max" else rust_car[k]
+        assert (v if v is not None else rust_car["d_max"]) == pytest.approx(expected, rel=1e-6), k
     assert cfg.n_inputs == 22
     assert load_config("policies").grid == {
         "teacher.policy": ["policy1", "policy2", "policy3a", "policy3b"]
@@ -95,3 +96,27 @@ def test_relative_arena_paths_are_taken_from_the_config_folder(tmp_path: Path) -
     (tmp_path / "exp.toml").write_text('steps = 20\n[arena]\nname = "box.toml"\n')
     r = rrl.run(tmp_path / "exp.toml")
     assert len(r.metrics) == 20
+
+
+def test_car_d_max_sets_the_sonar_range_too() -> None:
+    world = rrl.World(**{"arena": "room", **load_config({"car": {"d_max": 5.0}}).car.keywords()})
+    assert world.coding.d_max == pytest.approx(5.0)
+    assert all(s["d_max"] == pytest.approx(5.0) for s in world.config["sonars"])
+
+
+def test_override_values_are_parsed_once() -> None:
+    cfg = load_config("collision", **parse_sets(['teacher.policy="1"']))  # type: ignore[arg-type]
+    assert cfg.teacher.policy == "1"
+    cfg = load_config("collision", teacher__policy="3a")
+    assert cfg.teacher.schedule()[0][0].rules() == rrl.Teacher.load("policy3a").rules()
+
+
+def test_bounds_on_seeds_steps_and_recorded_activity() -> None:
+    for data in (
+        {"seed": 2**64},
+        {"steps": 10**9},
+        {"arena": {"random_seed": -1}},
+        {"steps": 10**7, "record_g": True},
+    ):
+        with pytest.raises(rrl.InvalidConfig):
+            load_config(data)

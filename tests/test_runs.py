@@ -62,13 +62,29 @@ def test_episodes_reset_the_car_and_the_traces() -> None:
 
 
 def test_staged_teacher_switches_when_the_hit_rate_is_low() -> None:
-    m = rrl.run("staged", seed=0, steps=1500).metrics
+    m = rrl.run("staged", seed=1, steps=600).metrics
     stages = m["stage"].to_numpy()
-    assert stages[0] == 0
-    if (stages == 1).any():
-        t = int(np.argmax(stages == 1))
-        assert m["hit"].iloc[t - 100 : t].mean() < 0.05
-        assert set(m["reward"].iloc[t:].unique()) <= {-1.0, 0.3, 0.1, -0.8}
+    assert stages[0] == 0 and (stages == 1).any(), "the schedule never switched"
+    t = int(np.argmax(stages == 1))
+    assert t >= 100 and m["hit"].iloc[t - 100 : t].mean() < 0.05
+    assert (stages[t:] == 1).all()
+    assert set(m["reward"].iloc[t:].unique()) <= {-1.0, 0.3, 0.1, -0.8}  # exploration
+    assert set(m["reward"].iloc[:t].unique()) <= {-1.0, 0.8}  # policy 3B
+
+
+def test_a_python_teacher_cannot_replace_a_staged_schedule() -> None:
+    with pytest.raises(rrl.InvalidConfig, match="stages"):
+        rrl.run("staged", steps=10, teacher=policy3b)
+
+
+def test_a_loaded_run_continues_like_the_original(tmp_path: Path) -> None:
+    r = rrl.run("collision", seed=6, steps=100)
+    r.save(tmp_path / "run")
+    back = load(tmp_path / "run")
+    x = np.linspace(0, 1, 22, dtype=np.float32)
+    assert [r.network.step(x, 0.8) for _ in range(20)] == [
+        back.network.step(x, 0.8) for _ in range(20)
+    ]
 
 
 def random_policy_hit_rate(seeds: range, steps: int = 1000) -> float:

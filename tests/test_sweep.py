@@ -68,3 +68,12 @@ def test_ray_backend_gives_the_same_runs_as_the_process_pool(tmp_path: Path) -> 
         ray.shutdown()
     cols = ["variant", "seed", "mean_reward", "final_hit_rate"]
     assert local[cols].equals(remote[cols])
+
+
+def test_a_folder_left_by_other_settings_is_run_again(tmp_path: Path) -> None:
+    first = sweep("collision", seeds=1, steps=40, out=tmp_path, workers=1, progress=False)
+    assert first["steps"].tolist() == [40.0]
+    again = sweep("collision", seeds=1, steps=70, out=tmp_path, workers=1, progress=False)
+    assert again["steps"].tolist() == [70.0], "a 40-step run was taken for a 70-step one"
+    with pytest.raises(rrl.InvalidConfig, match="no runs"):
+        sweep("collision", seeds=[], out=tmp_path / "empty", progress=False)

@@ -41,7 +41,7 @@ def departure_step(metrics: pd.DataFrame, gap: float = 0.1, window: int = 50) ->
         running_mean(metrics["reward"], window) - running_mean(metrics["r_internal"], window)
     ).to_numpy()
     above = diff > gap
-    for t in range(len(above) - window):
+    for t in range(len(above) - window + 1):
         if above[t : t + window].all():
             return int(metrics["step"].iloc[t])
     return None
@@ -54,6 +54,8 @@ def level_off_step(
     its final value (the paper: "by the 600th time-step, this curve has leveled off")."""
     rm = running_mean(metrics[column], window).to_numpy()
     final = rm[-1]
+    if len(rm) < window or abs(final - rm[window - 1]) <= tol:
+        return None  # the curve never moved: there is nothing to level off
     outside = np.flatnonzero(np.abs(rm - final) > tol)
     if len(outside) == 0:
         return 0
@@ -86,20 +88,23 @@ def circling(metrics: pd.DataFrame, last: int = 200, share: float = 0.8) -> bool
 
 
 def bump_and_back_up_rate(metrics: pd.DataFrame, last: int = 500) -> float:
-    """Policy 3A's cycles: over the last ``last`` steps, the fraction of front hits
-    followed by a reverse and then a forward move that hits again within 4 steps."""
+    """Policy 3A's cycles: over the last ``last`` steps, the fraction of front hits that
+    are followed, within the next 4 steps, by a reverse move and after it a forward move
+    that hits the front bumper again."""
     m = metrics.tail(last).reset_index(drop=True)
-    front = np.flatnonzero(m["bumper_front"].to_numpy())
-    if len(front) == 0:
+    actions, front = m["action"].to_numpy(), m["bumper_front"].to_numpy()
+    hits = np.flatnonzero(front)
+    if len(hits) == 0:
         return 0.0
-    actions, hits = m["action"].to_numpy(), m["bumper_front"].to_numpy()
     cycles = 0
-    for t in front:
-        seq = actions[t + 1 : t + 5]
-        rev = np.flatnonzero(np.isin(seq, REVERSE))
-        if len(rev) and hits[t + 2 + rev[0] : t + 6].any():
+    for t in hits:
+        window = range(t + 1, min(t + 5, len(m)))
+        rev = next((i for i in window if actions[i] in REVERSE), None)
+        if rev is not None and any(
+            actions[j] in FORWARD and front[j] for j in range(rev + 1, window.stop)
+        ):
             cycles += 1
-    return cycles / len(front)
+    return cycles / len(hits)
 
 
 def coverage(

@@ -50,7 +50,7 @@ class ArenaSpec(_Strict):
     name: str = "room"
     """A shipped arena (``room``, ``lab``, ``corridor``, ``clutter``) or a path to an
     arena TOML file (relative paths are taken from the experiment file's folder)."""
-    random_seed: int | None = None
+    random_seed: int | None = Field(default=None, ge=0, lt=2**64)
     """When set, a random arena from the seeded generator instead of ``name``."""
 
 
@@ -79,8 +79,9 @@ class CarSpec(_Strict):
     """Rays sampling each cone."""
     sonar_d_min: float = 0.15
     """Shortest range a sonar reads (m)."""
-    sonar_d_max: float = 3.0
-    """Longest range; no echo reads this (m)."""
+    sonar_d_max: float | None = None
+    """Longest range; no echo reads this (m). Unset: ``d_max``, so that "no echo"
+    codes as the coding's far end (SPEC 2)."""
     sonar_incidence_deg: float = 22.5
     """A surface met further than this off its normal gives no echo (degrees)."""
     sonar_noise: float = 0.0
@@ -95,8 +96,8 @@ class CarSpec(_Strict):
     """Range the coding spans (m); units are centred at k * d_max / (K - 1)."""
 
     def keywords(self) -> dict[str, Any]:
-        """The keywords of ``rrl.World`` (all fields)."""
-        return self.model_dump()
+        """The keywords of ``rrl.World`` (the fields that are set)."""
+        return self.model_dump(exclude_none=True)
 
 
 def _network_spec() -> type[BaseModel]:
@@ -196,9 +197,9 @@ class ExperimentConfig(_Strict):
 
     name: str = "experiment"
     """A label for the run directory and reports."""
-    steps: int = Field(2000, ge=1)
+    steps: int = Field(2000, ge=1, le=10**8)
     """Control steps to run."""
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, lt=2**64)
     """Seeds the network, the world (start pose, sonar noise) and nothing else."""
     episode_steps: int | None = Field(None, ge=1)
     """Put the car back at a start every this many steps (and reset the traces);
@@ -220,6 +221,10 @@ class ExperimentConfig(_Strict):
         _rrl.validate_config(n_inputs=self.n_inputs, **self.network.model_dump())
         for key in self.grid:
             _check_path(key)
+        if self.record_g and self.steps * self.network.model_dump()["n_features"] > 1 << 28:
+            raise ValueError("record_g keeps steps * n_features values: at most 2^28")
+        if self.teacher.python is not None and self.teacher.stages is not None:
+            raise ValueError("teacher.python and teacher.stages cannot be combined")
         return self
 
     @property
@@ -282,13 +287,11 @@ def parse_value(text: str) -> Any:
 
 
 def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """Set ``section.field`` (or ``field``) keys into a config dict; values may be strings
-    from the command line (parsed as TOML literals) or Python values."""
+    """Set ``section.field`` (or ``field``) keys into a config dict. Values are taken as
+    they are (command-line text is parsed once, by :func:`parse_sets`)."""
     out: dict[str, Any] = json.loads(json.dumps(data))
     for key, value in overrides.items():
         _check_path(key)
-        if isinstance(value, str):
-            value = parse_value(value)
         section, _, field = key.partition(".")
         if field:
             out.setdefault(section, {})[field] = value

@@ -45,22 +45,31 @@ def _nanmedian(values: Sequence[float]) -> float:
 
 
 def _rise(m: pd.DataFrame) -> float:
-    """Mean reward over steps 200-300 as a fraction of the level over the second half."""
+    """How much of the run's gain in mean reward (from steps 0-100 to the second half)
+    is already there at steps 200-300; NaN when there is no gain to speak of."""
     n = len(m)
+    start = analysis.mean_between(m, "reward", 0, 100)
     early = analysis.mean_between(m, "reward", 200, 300)
     level = analysis.mean_between(m, "reward", n // 2, n)
-    return early / level if level > 0 and not np.isnan(early) else float("nan")
+    gain = level - start
+    return (early - start) / gain if gain > 0.05 and not np.isnan(early) else float("nan")
 
 
 def _median_iqr(values: Sequence[float | None]) -> tuple[float, str]:
-    v = np.array([np.nan if x is None else x for x in values], dtype=float)
-    if np.isnan(v).all():
-        return float("nan"), "never"
-    med = float(np.nanmedian(v))
-    q1, q3 = np.nanpercentile(v, [25, 75])
-    missing = int(np.isnan(v).sum())
-    extra = f", {missing}/{len(v)} never" if missing else ""
-    return med, f"{med:.0f} [IQR {q1:.0f}-{q3:.0f}{extra}]"
+    """Median and IQR over runs, a run that never got there counting as infinitely
+    late (censored, not dropped): the median is "never" when most runs never did."""
+    v = np.array([np.inf if x is None else x for x in values], dtype=float)
+    if len(v) == 0:
+        return float("nan"), "no runs"
+    med = float(np.median(v))
+    q1, q3 = np.percentile(v, [25, 75], method="nearest")  # inf-safe
+    never = int(np.isinf(v).sum())
+    extra = f", {never}/{len(v)} never" if never else ""
+
+    def fmt(x: float) -> str:
+        return "never" if np.isinf(x) else f"{x:.0f}"
+
+    return med, f"{fmt(med)} [IQR {fmt(q1)}-{fmt(q3)}{extra}]"
 
 
 def _fraction(flags: list[bool]) -> tuple[float, str]:
@@ -68,13 +77,24 @@ def _fraction(flags: list[bool]) -> tuple[float, str]:
     return f, f"{sum(flags)}/{len(flags)} seeds"
 
 
-def _runs(folder: Path, variant: str) -> list[pd.DataFrame]:
-    return [load(d).metrics for d in sorted((folder / variant).glob("seed-*"))]
+def _runs(frame: pd.DataFrame, variant: str) -> list[pd.DataFrame]:
+    """The metrics of this sweep's runs of one variant (only the runs it just made)."""
+    return [load(p).metrics for p in frame.loc[frame["variant"] == variant, "path"]]
 
 
-def _collision_claims(folder: Path) -> list[Claim]:
+def _metrics(frame: pd.DataFrame) -> pd.DataFrame:
+    """All metrics of a sweep's runs, with ``variant`` and ``seed`` columns."""
+    parts = []
+    for row in frame.itertuples():
+        m = load(str(row.path)).metrics
+        m["variant"], m["seed"] = row.variant, row.seed
+        parts.append(m)
+    return pd.concat(parts, ignore_index=True)
+
+
+def _collision_claims(frame: pd.DataFrame) -> list[Claim]:
     v = "teacher.policy=policy3b"
-    runs = _runs(folder, v)
+    runs = _runs(frame, v)
     out: list[Claim] = []
     dep = [analysis.departure_step(m) for m in runs]
     med, text = _median_iqr(dep)
@@ -127,8 +147,8 @@ def _collision_claims(folder: Path) -> list[Claim]:
     return out
 
 
-def _policy_claims(folder: Path) -> list[Claim]:
-    p1, p2, p3a, p3b = (_runs(folder, f"teacher.policy={p}") for p in POLICIES)
+def _policy_claims(frame: pd.DataFrame) -> list[Claim]:
+    p1, p2, p3a, p3b = (_runs(frame, f"teacher.policy={p}") for p in POLICIES)
     out = []
     f, text = _fraction([analysis.circling(m) for m in p2])
     out.append(
@@ -158,7 +178,7 @@ def _policy_claims(folder: Path) -> list[Claim]:
     c3 = [analysis.steps_to_competence(m) for m in p3b]
     m1, t1 = _median_iqr(c1)
     m3, _ = _median_iqr(c3)
-    slow = np.isnan(m1) or (not np.isnan(m3) and m1 > m3)
+    slow = bool(np.isfinite(m3) and m1 > m3)
     out.append(
         Claim(
             "1: policy 1",
@@ -188,8 +208,8 @@ def _policy_claims(folder: Path) -> list[Claim]:
     return out
 
 
-def _exploration_claims(folder: Path, bounds: Bounds) -> list[Claim]:
-    runs = _runs(folder, "base")
+def _exploration_claims(frame: pd.DataFrame, bounds: Bounds) -> list[Claim]:
+    runs = _runs(frame, "base")
     out = []
     neg = [analysis.first_nonnegative_step(m) for m in runs]
     med, text = _median_iqr(neg)
@@ -269,20 +289,18 @@ def reproduce(
     first = load(runs / "policies" / "teacher.policy=policy3b" / "seed-0")
     world = first.world()
     bounds = world.arena.bounds
-    claims = _collision_claims(runs / "policies") + _policy_claims(runs / "policies")
-    claims += _exploration_claims(runs / "exploration", bounds)
+    claims = _collision_claims(pol) + _policy_claims(pol)
+    claims += _exploration_claims(exp, bounds)
 
     figs = out / "figures"
     figs.mkdir(exist_ok=True)
-    from .sweep import load_metrics
-
     plots.reinforcement_curves(
-        load_metrics(runs / "policies"),
+        _metrics(pol),
         path=figs / "policies.png",
         title="Experiment 1: policies 1, 2, 3A, 3B",
     )
     plots.reinforcement_curves(
-        load_metrics(runs / "exploration"),
+        _metrics(exp),
         path=figs / "exploration.png",
         title="Experiment 2: exploration",
     )
@@ -296,7 +314,8 @@ def reproduce(
 Command: `rrl reproduce --out {out} --seeds {seeds} --steps {steps}{" --full" if full else ""}`.
 Each number is the median over {seeds} seeds (IQR in brackets) of a quantity read from
 the logs by `rrl.analysis`; the rule that decides "matched" is in the last column.
-The runs behind every number are in `runs/` (not committed; the command above recreates them bit for bit).
+The runs behind every number are in `runs/` (the command above recreates them bit for
+bit).
 
 {_table(claims)}
 

@@ -7,14 +7,16 @@ A teacher written as a Python callable takes the opt-in Python loop below instea
 which reads the same way and is about ten times slower.
 
 A run directory holds the resolved config (``config.json``), the metrics
-(``metrics.parquet``), the final network state (``network.npz``, loaded with
-``allow_pickle=False``) and figures; :func:`load` brings a run back.
+(``metrics.parquet``), the trained network as a checkpoint (``network.rrl``: state and
+generator, so a loaded run continues exactly) and as numpy arrays (``network.npz``),
+figures, and ``summary.json``, written last; :func:`load` brings a run back.
 """
 
 from __future__ import annotations
 
 import importlib
 import json
+import os
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -78,12 +80,16 @@ class Run:
         out.mkdir(parents=True, exist_ok=True)
         (out / "config.json").write_text(self.config.to_json() + "\n")
         self.metrics.to_parquet(out / "metrics.parquet", index=False)
+        self.network.save(out / "network.rrl")  # checkpoint: state and generator
         state: dict[str, Any] = self.network.state()
-        np.savez_compressed(out / "network.npz", allow_pickle=False, **state)
+        np.savez_compressed(out / "network.npz", allow_pickle=False, **state)  # for numpy
         if self.g is not None:
             np.save(out / "g.npy", self.g, allow_pickle=False)
+        # summary.json marks a finished run (sweeps resume on it): written last, atomically.
         summary = {"wall_time": self.wall_time, **summarize(self.metrics)}
-        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        tmp = out / ".summary.json.tmp"
+        tmp.write_text(json.dumps(summary, indent=2) + "\n")
+        os.replace(tmp, out / "summary.json")
         return out
 
     def world(self) -> _rrl.World:
@@ -120,6 +126,8 @@ def run(
     ``seed``, ``steps``, and ``section__field=value`` (``network__alpha=0.2``).
     ``teacher``: a Python callable ``f(action, reading) -> float`` (the slow path)."""
     cfg = load_config(config, seed=seed, steps=steps, **overrides)
+    if teacher is not None and cfg.teacher.stages is not None:
+        raise InvalidConfig("a Python teacher cannot be combined with teacher.stages")
     python_teacher = teacher or _import_teacher(cfg.teacher.python)
     world = _rrl.World(cfg.arena_spec(), seed=world_seed(cfg.seed), **cfg.car.keywords())
     net = _rrl.Network(seed=cfg.seed, **cfg.network_keywords())
@@ -226,9 +234,7 @@ def load(path: str | Path) -> Run:
         raise RrlError(f"{p} is not a run directory (no config.json)")
     cfg = load_config(json.loads((p / "config.json").read_text()))
     metrics = pd.read_parquet(p / "metrics.parquet")
-    net = _rrl.Network(seed=cfg.seed, **cfg.network_keywords())
-    with np.load(p / "network.npz", allow_pickle=False) as z:
-        net.set_state({k: z[k] for k in z.files})
+    net = _rrl.Network.load(p / "network.rrl")
     g_path = p / "g.npy"
     g = np.load(g_path, allow_pickle=False) if g_path.exists() else None
     summary_path = p / "summary.json"

@@ -95,7 +95,16 @@ def _summary_row(task: Task) -> dict[str, Any]:
 
 
 def _done(task: Task) -> bool:
-    return (Path(task.out) / "summary.json").exists()
+    """Finished, and with this task's configuration (a folder left by a sweep of other
+    settings is run again, not mistaken for this one)."""
+    out = Path(task.out)
+    if not (out / "summary.json").exists() or not (out / "config.json").exists():
+        return False
+    try:
+        saved = json.loads((out / "config.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return bool(saved == load_config(task.config, seed=task.seed).to_dict())
 
 
 def _process_pool(todo: list[Task], workers: int) -> Iterator[dict[str, Any]]:
@@ -153,6 +162,8 @@ def sweep(
     else:
         results = _process_pool(todo, n_workers)
     rows.extend(_progress(results, len(todo), cfg.steps, progress))
+    if not rows:
+        raise InvalidConfig("the sweep has no runs (no seeds?)")
     frame = pd.DataFrame(rows).sort_values(["variant", "seed"]).reset_index(drop=True)
     out_path.mkdir(parents=True, exist_ok=True)
     frame.to_csv(out_path / "summary.csv", index=False)

@@ -1,7 +1,7 @@
 //! The feature detectors' non-linearity with its sliding threshold (Appendix A).
 
-/// `x^scale` for `x` in (0, 1). Integer exponents 1..=8 (the paper's is 4) are computed
-/// by repeated squaring, which is deterministic, within 2 ulp of the exact power and
+/// `x^scale` for `x` in (0, 1). Integer exponents 1..=4 (the paper's is 4) are computed
+/// by repeated multiplication, which is deterministic, within 2 ulp of the exact power and
 /// about ten times faster than `powf`; any other exponent goes through `libm::powf`.
 #[inline]
 pub(crate) fn power(x: f32, scale: f32) -> f32 {

@@ -5,6 +5,16 @@
 
 use crate::Error;
 
+/// Largest `n_inputs · n_features` (and `n_features · n_actions`) a configuration may
+/// ask for: 2^28 synapses, about 2.4 GB of weights, traces and masks.
+pub const MAX_SYNAPSES: usize = 1 << 28;
+/// Largest value of a rate, gain, offset or exponent (`alpha`, `mu`, `noise_f`, `scale`,
+/// ...): far beyond any useful setting, and small enough that no product in the step
+/// can overflow f32.
+pub const MAX_RATE: f32 = 1e3;
+/// Largest eligibility time constant `tau`, `tau_out` (steps).
+pub const MAX_TAU: f32 = 1e6;
+
 /// Sizes and parameters of the network. Field names are SPEC 1's (`lambda` is the
 /// SPEC's `lambda_`; error messages use the SPEC spelling).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,13 +131,12 @@ impl NetworkConfig {
                 return bad(name, "at least 1");
             }
         }
-        if self.n_inputs.checked_mul(self.n_features).is_none()
-            || self.n_features.checked_mul(self.n_actions).is_none()
-        {
-            return bad(
-                "n_features",
-                "small enough that the weight matrices fit in memory",
-            );
+        let fits = |a: usize, b: usize| a.checked_mul(b).is_some_and(|n| n <= MAX_SYNAPSES);
+        if !fits(self.n_inputs, self.n_features) {
+            return bad("n_features", "such that n_inputs * n_features <= 2^28");
+        }
+        if !fits(self.n_features, self.n_actions) {
+            return bad("n_actions", "such that n_features * n_actions <= 2^28");
         }
         if self.neighborhood >= self.n_features && self.neighborhood > 0 {
             return bad(
@@ -155,17 +164,20 @@ impl NetworkConfig {
             ("offset", self.offset),
             ("alpha", self.alpha),
             ("alpha_out", self.alpha_out),
-            ("tau", self.tau),
-            ("tau_out", self.tau_out),
             ("mu", self.mu),
             ("accum_rate", self.accum_rate),
         ] {
-            if !(x.is_finite() && x >= 0.0) {
-                return bad(name, "finite and >= 0");
+            if !(x.is_finite() && (0.0..=MAX_RATE).contains(&x)) {
+                return bad(name, "finite and in [0, 1000]");
             }
         }
-        if !(self.scale.is_finite() && self.scale > 0.0) {
-            return bad("scale", "finite and > 0");
+        for (name, x) in [("tau", self.tau), ("tau_out", self.tau_out)] {
+            if !(x.is_finite() && (0.0..=MAX_TAU).contains(&x)) {
+                return bad(name, "finite and in [0, 1e6] steps");
+            }
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0 && self.scale <= MAX_RATE) {
+            return bad("scale", "finite and in (0, 1000]");
         }
         Ok(())
     }

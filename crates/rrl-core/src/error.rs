@@ -28,14 +28,29 @@ pub enum Error {
     },
     /// The reinforcement is NaN or infinite.
     NonFiniteReward,
+    /// An input element's magnitude exceeds [`crate::MAX_INPUT`] (coded inputs lie in
+    /// [0, 1]; far larger ones make the predictor diverge).
+    InputTooLarge {
+        /// Index of the first offending element.
+        index: usize,
+    },
+    /// The reinforcement's magnitude exceeds [`crate::MAX_REWARD`].
+    RewardTooLarge,
+    /// The sizes would need more memory than can be allocated (or than
+    /// [`crate::MAX_SYNAPSES`] allows).
+    TooLarge {
+        /// What is too large (`"n_inputs * n_features"`, `"log"`, ...).
+        what: &'static str,
+    },
     /// A sensor reading is NaN, infinite or negative (a faulty sensor).
     InvalidReading {
         /// The sonar: 0 left, 1 forward, 2 right, 3 up, 4 rear.
         sonar: usize,
     },
-    /// A quantity computed during the step left the finite range (the step was
-    /// refused before it changed any state). Inputs or parameters of extreme
-    /// magnitude cause this; the name says which quantity overflowed.
+    /// A quantity computed during the step left its safe range (the step was refused
+    /// before it changed any state): the predictor diverged (|R'| above
+    /// [`crate::MAX_INTERNAL`], or P not finite). Inputs far outside [0, 1] or a large μ
+    /// cause this; the name says which quantity.
     NumericalOverflow {
         /// `"z"` (net input), `"prediction"` or `"r_internal"`.
         quantity: &'static str,
@@ -80,6 +95,12 @@ impl fmt::Display for Error {
                 write!(f, "input element {index} is NaN or infinite")
             }
             Error::NonFiniteReward => write!(f, "reward is NaN or infinite"),
+            Error::InputTooLarge { index } => write!(
+                f,
+                "input element {index} exceeds 1e6 in magnitude (coded inputs lie in [0, 1])"
+            ),
+            Error::RewardTooLarge => write!(f, "reward exceeds 1e6 in magnitude"),
+            Error::TooLarge { what } => write!(f, "`{what}` is too large to allocate"),
             Error::InvalidReading { sonar } => {
                 write!(
                     f,
@@ -88,8 +109,8 @@ impl fmt::Display for Error {
             }
             Error::NumericalOverflow { quantity } => write!(
                 f,
-                "`{quantity}` overflowed to a non-finite value; the step was refused \
-                 (inputs or parameters of extreme magnitude)"
+                "`{quantity}` overflowed: the predictor diverged and the step was refused \
+                 (inputs far outside [0, 1], or mu too large)"
             ),
             Error::StateShape { key, expected, got } => write!(
                 f,

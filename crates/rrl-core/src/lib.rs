@@ -43,7 +43,15 @@ mod rng;
 mod solidification;
 mod state;
 
-pub use config::NetworkConfig;
+pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
+
+/// Largest input magnitude `step` accepts. Coded inputs (SPEC 2) lie in [0, 1]; this
+/// bound, with [`MAX_RATE`] and [`MAX_INTERNAL`], keeps every product of the step finite.
+pub const MAX_INPUT: f32 = 1e6;
+/// Largest reinforcement magnitude `step` accepts (the paper's lie in [-1, 1]).
+pub const MAX_REWARD: f32 = 1e6;
+/// Largest |R'| a step accepts before it is refused as a diverging predictor.
+pub const MAX_INTERNAL: f32 = 1e9;
 pub use error::Error;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 
 use crate::lwta::{self, WindowScratch};
 use crate::rng::NoiseRng;
-use crate::{Error, NetworkConfig, NetworkState};
+use crate::{Error, MAX_INPUT, MAX_INTERNAL, MAX_REWARD, NetworkConfig, NetworkState};
 use crate::{activation, eligibility, predictor, projection, solidification};
 
 /// What one step computed: the action and every intermediate a user may log.
@@ -47,6 +47,8 @@ struct Scratch {
     window: WindowScratch,
     /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
     modulation: Vec<f32>,
+    /// W̄ after this step's B.5, before it is committed.
+    pred_w_new: Vec<f32>,
     /// Indices of this step's non-zero G, ascending (`n_active` of them).
     active: Vec<u32>,
     n_active: usize,
@@ -73,6 +75,7 @@ impl Scratch {
             learn_out: projection::LearnScratch::new(n),
             window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
             modulation: vec![1.0; n],
+            pred_w_new: vec![0.0; n],
             active: vec![0; n],
             n_active: 0,
             active_prev: vec![0; n],
@@ -170,6 +173,7 @@ impl Network {
         state.validate(&self.config)?;
         self.state = state;
         self.scratch.derive(&self.config, &self.state);
+        self.reported = false; // the last report described the old state
         Ok(())
     }
 
@@ -201,6 +205,9 @@ impl Network {
         let reward = reward.unwrap_or(0.0);
         if !reward.is_finite() {
             return Err(Error::NonFiniteReward);
+        }
+        if reward.abs() > MAX_REWARD {
+            return Err(Error::RewardTooLarge);
         }
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
@@ -252,8 +259,11 @@ impl Network {
                 got: inputs.len(),
             });
         }
-        match inputs.iter().position(|x| !x.is_finite()) {
-            Some(index) => Err(Error::NonFiniteInput { index }),
+        if let Some(index) = inputs.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NonFiniteInput { index });
+        }
+        match inputs.iter().position(|x| x.abs() > MAX_INPUT) {
+            Some(index) => Err(Error::InputTooLarge { index }),
             None => Ok(()),
         }
     }
@@ -307,19 +317,28 @@ impl Network {
 
         // 7. Learning, only when a previous step exists.
         self.learned = learn && st.has_prev;
+        let mut p_after = p_new; // step 11's p when W̄ does not change
         let mut pending_normalize = false;
         self.r_internal = 0.0;
         if self.learned {
             // 7.1 Internal reinforcement (eq. 20).
             let r = predictor::internal_reinforcement(reward, c.lambda, p_new, st.p);
-            if !r.is_finite() {
+            if !(r.is_finite() && r.abs() <= MAX_INTERNAL) {
                 return Err(Error::NumericalOverflow {
                     quantity: "r_internal",
                 });
             }
+            // 7.2 Predictor (B.5), computed aside with step 11's p under it, so that a
+            // diverging predictor is refused before any state changes.
+            predictor::learn_into(&st.pred_w, &st.pred_trace, c.mu, r, &mut sc.pred_w_new);
+            p_after = predictor::predict(&sc.g_new, &sc.pred_w_new, act);
+            if !p_after.is_finite() {
+                return Err(Error::NumericalOverflow {
+                    quantity: "prediction",
+                });
+            }
             self.r_internal = r;
-            // 7.2 Predictor (B.5).
-            predictor::learn(&mut st.pred_w, &st.pred_trace, c.mu, r);
+            st.pred_w.copy_from_slice(&sc.pred_w_new);
             // 7.3 Solidification (eq. 21-23), over the previous step's G.
             let act_prev = &sc.active_prev[..sc.n_active_prev];
             solidification::accumulate(
@@ -393,7 +412,7 @@ impl Network {
         // 10. Predictor trace (B.8).
         predictor::trace(&mut st.pred_trace, &sc.g_new, c.upsilon);
         // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.
-        st.p = predictor::predict(&sc.g_new, &st.pred_w, &sc.active[..sc.n_active]);
+        st.p = p_after;
         st.g.copy_from_slice(&sc.g_new);
         sc.active_prev.copy_from_slice(&sc.active);
         sc.n_active_prev = sc.n_active;

@@ -17,12 +17,18 @@ pub(crate) fn internal_reinforcement(reward: f32, lambda: f32, p_new: f32, p_pre
     reward + lambda * p_new - p_prev
 }
 
-/// B.5: `W̄ ← W̄ + μ·R'·W̿` (evaluated as `W̄ + (μ·R')·W̿`).
+/// B.5: `W̄_new = W̄ + μ·R'·W̿` (evaluated as `W̄ + (μ·R')·W̿`), into `out`.
 #[inline]
-pub(crate) fn learn(pred_w: &mut [f32], pred_trace: &[f32], mu: f32, r_internal: f32) {
+pub(crate) fn learn_into(
+    pred_w: &[f32],
+    pred_trace: &[f32],
+    mu: f32,
+    r_internal: f32,
+    out: &mut [f32],
+) {
     let mu_r = mu * r_internal;
-    for (w, &t) in pred_w.iter_mut().zip(pred_trace) {
-        *w += mu_r * t;
+    for ((o, &w), &t) in out.iter_mut().zip(pred_w).zip(pred_trace) {
+        *o = w + mu_r * t;
     }
 }
 
@@ -47,7 +53,9 @@ mod tests {
         // R' = 0.8 + 0.85·(-0.3) - 0.1 = 0.445
         let r = internal_reinforcement(0.8, 0.85, -0.3, 0.1);
         assert!((r - 0.445).abs() < 1e-6);
-        learn(&mut w, &[1.0, 0.0, 2.0], 0.01, 0.5);
+        let mut out = [0.0; 3];
+        learn_into(&w, &[1.0, 0.0, 2.0], 0.01, 0.5, &mut out);
+        w = out;
         assert_eq!(w, [0.2 + 0.005, 9.0, -0.4 + 0.01]);
         let mut t = [1.0, 2.0, 0.0];
         trace(&mut t, &g, 0.5);

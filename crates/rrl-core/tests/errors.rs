@@ -49,18 +49,6 @@ fn wrong_length_nan_and_infinite_inputs_and_rewards_are_refused() {
 }
 
 #[test]
-fn overflowing_inputs_are_refused_before_any_change() {
-    let mut n = net();
-    let huge = [f32::MAX; 22];
-    let before = n.state().clone();
-    assert_eq!(
-        n.step(&huge, None).unwrap_err(),
-        Error::NumericalOverflow { quantity: "z" }
-    );
-    assert_eq!(n.state(), &before);
-}
-
-#[test]
 fn errors_name_the_parameter_in_their_message() {
     let c = NetworkConfig {
         gamma: 2.0,
@@ -159,4 +147,63 @@ fn reset_traces_keeps_weights_and_clears_traces() {
         !n.step(&[0.1; 22], Some(-1.0)).unwrap().learned,
         "no learning right after a reset"
     );
+}
+
+#[test]
+fn out_of_range_inputs_rewards_and_sizes_are_refused() {
+    let mut n = net();
+    let mut x = [0.5f32; 22];
+    x[4] = 2.0e6;
+    assert_eq!(
+        n.step(&x, None).unwrap_err(),
+        Error::InputTooLarge { index: 4 }
+    );
+    assert_eq!(
+        n.step(&[0.5; 22], Some(-1.0e7)).unwrap_err(),
+        Error::RewardTooLarge
+    );
+    let huge = NetworkConfig::with_sizes(22, 1 << 30, 6);
+    assert!(matches!(
+        huge.validate(),
+        Err(Error::InvalidParameter {
+            name: "n_features",
+            ..
+        })
+    ));
+    let fast = NetworkConfig {
+        mu: 5e3,
+        ..NetworkConfig::paper()
+    };
+    assert!(matches!(
+        fast.validate(),
+        Err(Error::InvalidParameter { name: "mu", .. })
+    ));
+}
+
+#[test]
+fn a_diverging_predictor_is_refused_before_the_state_changes() {
+    // Inputs of 3e3 (outside the coded [0, 1]) make B.5 diverge within a few steps.
+    let mut n = net();
+    let x = [3.0e3f32; 22];
+    let mut refused = None;
+    for t in 0..200 {
+        let before = (n.state().clone(), n.rng().clone());
+        match n.step(&x, Some(if t % 2 == 0 { -1.0 } else { 0.8 })) {
+            Ok(_) => {}
+            Err(e) => {
+                assert_eq!(
+                    (n.state().clone(), n.rng().clone()),
+                    before,
+                    "a refused step changed the state"
+                );
+                refused = Some(e);
+                break;
+            }
+        }
+    }
+    assert!(
+        matches!(refused, Some(Error::NumericalOverflow { .. })),
+        "{refused:?}"
+    );
+    assert!(n.state().validate(n.config()).is_ok());
 }

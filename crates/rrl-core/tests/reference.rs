@@ -1,9 +1,16 @@
 //! The optimised step against a literal, slow transcription of SPEC 1.2 (naive windows,
 //! division for normalisation, no flushing), run side by side on the same noise.
-//! They agree to f32 rounding; the first divergence names the quantity.
+//! They agree to f32 rounding; the first divergence names the quantity. The edge
+//! cases at the end cover a one-unit field, no competition, empty and full masks,
+//! κ = 0, non-integer exponents, negative and zero inputs, the reset of a column that
+//! sums to 0, and 2000 steps without re-synchronising the two.
 #![allow(clippy::needless_range_loop)] // the reference indexes as the SPEC writes it
 
 use rrl_core::{Network, NetworkConfig, NetworkState, NoiseRng};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Columns of W / rows of W' the reference reset to 1/b because they summed to 0.
+static RESETS: AtomicUsize = AtomicUsize::new(0);
 
 /// SPEC 1.2 written out as plainly as possible, on a copy of the state.
 struct Reference {
@@ -79,11 +86,17 @@ impl Reference {
                     *w = (*w + c.alpha * rr * s.elig_in[i * nf + j] * m[j]).max(0.0);
                     sum += *w;
                 }
+                let b = (0..ni).filter(|&i| s.mask_in[i * nf + j]).count() as f32;
+                if sum == 0.0 {
+                    RESETS.fetch_add(1, Ordering::Relaxed);
+                }
                 for i in 0..ni {
                     s.w_in[i * nf + j] = if sum != 0.0 {
                         s.w_in[i * nf + j] / sum
+                    } else if s.mask_in[i * nf + j] {
+                        1.0 / b
                     } else {
-                        f32::NAN
+                        0.0
                     };
                 }
             }
@@ -94,11 +107,17 @@ impl Reference {
                     *w = (*w + c.alpha_out * rr * s.elig_out[j * na + k] * m[j]).max(0.0);
                     sum += *w;
                 }
+                let b = (0..na).filter(|&k| s.mask_out[j * na + k]).count() as f32;
+                if sum == 0.0 {
+                    RESETS.fetch_add(1, Ordering::Relaxed);
+                }
                 for k in 0..na {
                     s.w_out[j * na + k] = if sum != 0.0 {
                         s.w_out[j * na + k] / sum
+                    } else if s.mask_out[j * na + k] {
+                        1.0 / b
                     } else {
-                        f32::NAN
+                        0.0
                     };
                 }
             }
@@ -144,12 +163,30 @@ impl Reference {
 }
 
 fn close(a: &[f32], b: &[f32], tol: f32) -> Option<usize> {
-    a.iter()
-        .zip(b)
-        .position(|(x, y)| (x - y).abs() > tol * (1.0 + x.abs().max(y.abs())))
+    a.iter().zip(b).position(|(x, y)| {
+        let ok = (x - y).abs() <= tol * (1.0 + x.abs().max(y.abs()));
+        !ok // NaN compares as a difference
+    })
 }
 
 fn run_side_by_side(cfg: NetworkConfig, seed: u64, steps: usize) {
+    run_gen(
+        cfg,
+        seed,
+        steps,
+        &|d: &mut NoiseRng| d.unit(),
+        &|d: &mut NoiseRng| if d.bernoulli(0.2) { -1.0 } else { 0.8 },
+        true,
+    )
+}
+fn run_gen(
+    cfg: NetworkConfig,
+    seed: u64,
+    steps: usize,
+    gin: &dyn Fn(&mut NoiseRng) -> f32,
+    grw: &dyn Fn(&mut NoiseRng) -> f32,
+    resync: bool,
+) {
     let mut net = Network::new(cfg, seed).unwrap();
     let mut reference = Reference {
         c: cfg,
@@ -158,8 +195,8 @@ fn run_side_by_side(cfg: NetworkConfig, seed: u64, steps: usize) {
     let mut rng_ref = net.rng().clone();
     let mut data = NoiseRng::seed_from_u64(seed ^ 0xABCD);
     for t in 0..steps {
-        let input: Vec<f32> = (0..cfg.n_inputs).map(|_| data.unit()).collect();
-        let r = if data.bernoulli(0.2) { -1.0 } else { 0.8 };
+        let input: Vec<f32> = (0..cfg.n_inputs).map(|_| gin(&mut data)).collect();
+        let r = grw(&mut data);
         let (action, r_int, g) = reference.step(&mut rng_ref, &input, r);
         let rep = net.step(&input, Some(r)).unwrap();
         assert_eq!(rep.action, action, "action differs at step {t}");
@@ -177,12 +214,22 @@ fn run_side_by_side(cfg: NetworkConfig, seed: u64, steps: usize) {
             ("pred_w", &s.pred_w, &q.pred_w),
             ("solid", &s.solid, &q.solid),
             ("max_z", &s.max_z, &q.max_z),
+            ("pred_trace", &s.pred_trace, &q.pred_trace),
+            ("g_state", &s.g, &q.g),
         ] {
             assert_eq!(close(a, b, 1e-5), None, "{name} differs at step {t}");
         }
         // Keep the reference on the optimised trajectory's exact values so that
         // rounding differences cannot compound over the run.
-        reference.s = net.state().clone();
+        assert!(
+            (s.p - q.p).abs() <= 1e-5 * (1.0 + s.p.abs()),
+            "p at {t}: {} vs {}",
+            s.p,
+            q.p
+        );
+        if resync {
+            reference.s = net.state().clone();
+        }
     }
 }
 
@@ -202,4 +249,119 @@ fn odd_sizes_and_wide_windows_match_the_literal_spec() {
     c.scale = 2.5;
     c.tau = 3.0;
     run_side_by_side(c, 11, 300);
+}
+
+fn cfg(ni: usize, nf: usize, na: usize) -> NetworkConfig {
+    NetworkConfig::with_sizes(ni, nf, na)
+}
+#[test]
+fn edge_a_field_of_one_unit() {
+    let mut c = cfg(5, 1, 3);
+    c.neighborhood = 0;
+    c.local_neighborhood = 0;
+    run_side_by_side(c, 1, 300);
+}
+#[test]
+fn edge_no_competition() {
+    let mut c = cfg(7, 30, 4);
+    c.neighborhood = 0;
+    c.local_neighborhood = 0;
+    run_side_by_side(c, 2, 300);
+}
+#[test]
+fn edge_empty_masks_get_one_connection() {
+    let mut c = cfg(7, 30, 4);
+    c.p_in = 0.0;
+    c.p_out = 0.0;
+    run_side_by_side(c, 3, 300);
+}
+#[test]
+fn edge_full_input_mask() {
+    let mut c = cfg(7, 30, 4);
+    c.p_in = 1.0;
+    run_side_by_side(c, 4, 300);
+}
+#[test]
+fn edge_no_neighbours_and_no_eligibility_memory() {
+    let mut c = cfg(7, 30, 4);
+    c.gamma = 0.0;
+    c.tau = 0.0;
+    c.tau_out = 0.0;
+    run_side_by_side(c, 5, 300);
+}
+#[test]
+fn edge_non_integer_exponent_and_large_offset() {
+    let mut c = cfg(7, 30, 4);
+    c.scale = 0.3;
+    c.offset = 0.5;
+    run_side_by_side(c, 6, 300);
+}
+#[test]
+fn edge_negative_inputs() {
+    let c = cfg(7, 30, 4);
+    run_gen(
+        c,
+        7,
+        300,
+        &|d| 4.0 * d.unit() - 2.0,
+        &|d| if d.bernoulli(0.3) { -1.0 } else { 0.8 },
+        true,
+    );
+}
+#[test]
+fn edge_zero_inputs() {
+    let c = cfg(7, 30, 4);
+    run_gen(
+        c,
+        8,
+        300,
+        &|_| 0.0,
+        &|d| if d.bernoulli(0.3) { -1.0 } else { 0.8 },
+        true,
+    );
+}
+#[test]
+fn edge_columns_that_sum_to_zero_are_reset() {
+    let mut c = cfg(3, 20, 2);
+    c.alpha = 50.0;
+    c.alpha_out = 50.0;
+    c.p_in = 0.3;
+    c.accum_rate = 0.0;
+    let before = RESETS.load(Ordering::Relaxed);
+    run_gen(
+        c,
+        9,
+        300,
+        &|d| d.unit(),
+        &|d| if d.bernoulli(0.5) { -5.0 } else { 3.0 },
+        true,
+    );
+    assert!(
+        RESETS.load(Ordering::Relaxed) > before,
+        "no column summed to 0: the reset path was not exercised"
+    );
+}
+#[test]
+fn edge_2000_paper_steps_without_resync() {
+    run_gen(
+        NetworkConfig::paper(),
+        10,
+        2000,
+        &|d| d.unit(),
+        &|d| if d.bernoulli(0.2) { -1.0 } else { 0.8 },
+        false,
+    );
+}
+#[test]
+fn edge_2000_steps_without_resync_and_powf() {
+    let mut c = cfg(7, 30, 4);
+    c.scale = 2.5;
+    run_gen(
+        c,
+        11,
+        2000,
+        &|d| d.unit(),
+        &|d| if d.bernoulli(0.2) { -1.0 } else { 0.8 },
+        false,
+    );
 }

@@ -61,9 +61,12 @@ pub fn kind_of(err: &Error) -> Kind {
     match err {
         Error::InvalidParameter { .. } => Kind::InvalidConfig,
         Error::InputLength { .. } | Error::StateShape { .. } => Kind::ShapeMismatch,
-        Error::NonFiniteInput { .. } | Error::NonFiniteReward | Error::InvalidReading { .. } => {
-            Kind::InvalidInput
-        }
+        Error::NonFiniteInput { .. }
+        | Error::NonFiniteReward
+        | Error::InvalidReading { .. }
+        | Error::InputTooLarge { .. }
+        | Error::RewardTooLarge => Kind::InvalidInput,
+        Error::TooLarge { .. } => Kind::InvalidConfig,
         Error::InvalidState { .. } => Kind::InvalidState,
         Error::NumericalOverflow { .. } => Kind::NumericalError,
         Error::Checkpoint { .. } => Kind::Checkpoint,
@@ -186,6 +189,9 @@ pub fn _error_kinds() -> Vec<(String, &'static str)> {
         Error::NonFiniteInput { index: 0 },
         Error::NonFiniteReward,
         Error::InvalidReading { sonar: 1 },
+        Error::InputTooLarge { index: 3 },
+        Error::RewardTooLarge,
+        Error::TooLarge { what: "log" },
         Error::NumericalOverflow { quantity: "z" },
         Error::StateShape {
             key: "w_in",

@@ -14,7 +14,8 @@ use crate::state;
 #[pyclass(module = "rrl._rrl", name = "Network")]
 pub struct PyNetwork {
     inner: Network,
-    seed: u64,
+    /// The seed it was built with; `None` for a network loaded from a checkpoint.
+    seed: Option<u64>,
     /// Conversion buffer for inputs that are not contiguous float32 arrays.
     buf: Vec<f32>,
 }
@@ -69,19 +70,39 @@ impl PyNetwork {
     #[pyo3(signature = (n_inputs=22, n_features=250, n_actions=6, seed=0, **params))]
     fn new(
         py: Python<'_>,
-        n_inputs: usize,
-        n_features: usize,
-        n_actions: usize,
-        seed: u64,
+        n_inputs: i64,
+        n_features: i64,
+        n_actions: i64,
+        seed: i128,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let base = NetworkConfig::with_sizes(n_inputs, n_features, n_actions);
-        let cfg = config::from_kwargs(py, base, params)?;
+        let size = |name: &str, n: i64| {
+            usize::try_from(n).map_err(|_| {
+                raise(
+                    py,
+                    Kind::InvalidConfig,
+                    format!("invalid parameter `{name}`: must be >= 1, got {n}"),
+                )
+            })
+        };
+        let seed = u64::try_from(seed).map_err(|_| {
+            raise(
+                py,
+                Kind::InvalidConfig,
+                format!("invalid `seed`: must be in [0, 2^64), got {seed}"),
+            )
+        })?;
+        let (ni, nf, na) = (
+            size("n_inputs", n_inputs)?,
+            size("n_features", n_features)?,
+            size("n_actions", n_actions)?,
+        );
+        let cfg = config::from_kwargs(py, NetworkConfig::with_sizes(ni, nf, na), params)?;
         let inner = Network::new(cfg, seed).py()?;
         Ok(Self {
             inner,
-            seed,
-            buf: Vec::with_capacity(n_inputs),
+            seed: Some(seed),
+            buf: Vec::with_capacity(ni),
         })
     }
 
@@ -154,9 +175,9 @@ impl PyNetwork {
         config::to_dict(py, self.inner.config())
     }
 
-    /// The seed the network was built with.
+    /// The seed the network was built with (`None` when loaded from a checkpoint).
     #[getter]
-    fn seed(&self) -> u64 {
+    fn seed(&self) -> Option<u64> {
         self.seed
     }
 
@@ -209,7 +230,7 @@ impl PyNetwork {
         let n_in = inner.config().n_inputs;
         Ok(Self {
             inner,
-            seed: 0,
+            seed: None,
             buf: Vec::with_capacity(n_in),
         })
     }
@@ -226,7 +247,7 @@ impl PyNetwork {
         let n_in = inner.config().n_inputs;
         Ok(Self {
             inner,
-            seed: 0,
+            seed: None,
             buf: Vec::with_capacity(n_in),
         })
     }
@@ -250,9 +271,12 @@ impl PyNetwork {
 
     fn __repr__(&self) -> String {
         let c = self.inner.config();
+        let seed = self
+            .seed
+            .map_or_else(|| "loaded".to_string(), |s| s.to_string());
         format!(
-            "Network(n_inputs={}, n_features={}, n_actions={}, seed={})",
-            c.n_inputs, c.n_features, c.n_actions, self.seed
+            "Network(n_inputs={}, n_features={}, n_actions={}, seed={seed})",
+            c.n_inputs, c.n_features, c.n_actions
         )
     }
 

@@ -69,31 +69,48 @@ pub struct Log {
     /// Episode number (0 when learning continuously).
     pub episode: Vec<u32>,
     /// Number of local winners (eq. 2) in this step.
-    pub n_winners: Vec<u16>,
+    pub n_winners: Vec<u32>,
     /// G of every step, row-major steps × n_features (empty unless `record_g`).
     pub g: Vec<f32>,
 }
 
 impl Log {
-    fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
-        Self {
-            reward: v(),
-            r_internal: v(),
-            prediction: v(),
-            action: Vec::with_capacity(n),
-            hit: Vec::with_capacity(n),
-            bumper_front: Vec::with_capacity(n),
-            bumper_rear: Vec::with_capacity(n),
-            x: v(),
-            y: v(),
-            heading: v(),
-            sonar: Vec::with_capacity(n * N_SONARS),
-            stage: Vec::with_capacity(n),
-            episode: Vec::with_capacity(n),
-            n_winners: Vec::with_capacity(n),
-            g: Vec::new(),
+    /// A log with room for `n` steps (and `g_len` values of G), or `TooLarge` when the
+    /// memory cannot be had (no abort).
+    fn try_with_capacity(n: usize, g_len: usize) -> Result<Self, LoopError> {
+        let mut log = Self::default();
+        let too_large = |_| {
+            LoopError::Network(rrl_core::Error::TooLarge {
+                what: "log (steps)",
+            })
+        };
+        for v in [
+            &mut log.reward,
+            &mut log.r_internal,
+            &mut log.prediction,
+            &mut log.x,
+            &mut log.y,
+            &mut log.heading,
+        ] {
+            v.try_reserve_exact(n).map_err(too_large)?;
         }
+        for v in [&mut log.hit, &mut log.bumper_front, &mut log.bumper_rear] {
+            v.try_reserve_exact(n).map_err(too_large)?;
+        }
+        log.action.try_reserve_exact(n).map_err(too_large)?;
+        log.stage.try_reserve_exact(n).map_err(too_large)?;
+        log.episode.try_reserve_exact(n).map_err(too_large)?;
+        log.n_winners.try_reserve_exact(n).map_err(too_large)?;
+        let sonar = n.checked_mul(N_SONARS).ok_or(rrl_core::Error::TooLarge {
+            what: "log (steps)",
+        })?;
+        log.sonar.try_reserve_exact(sonar).map_err(too_large)?;
+        log.g.try_reserve_exact(g_len).map_err(|_| {
+            LoopError::Network(rrl_core::Error::TooLarge {
+                what: "record_g (steps * n_features)",
+            })
+        })?;
+        Ok(log)
     }
 
     /// Number of steps logged.
@@ -120,10 +137,16 @@ pub fn run(
     if cfg.episode_steps == Some(0) {
         return Err(SimError::config("episode_steps", "must be at least 1").into());
     }
-    let mut log = Log::with_capacity(cfg.steps);
-    if cfg.record_g {
-        log.g.reserve(cfg.steps * net.config().n_features);
-    }
+    let g_len = if cfg.record_g {
+        cfg.steps
+            .checked_mul(net.config().n_features)
+            .ok_or(rrl_core::Error::TooLarge {
+                what: "record_g (steps * n_features)",
+            })?
+    } else {
+        0
+    };
+    let mut log = Log::try_with_capacity(cfg.steps, g_len)?;
     let mut inputs = vec![0.0f32; coding.n_inputs()];
     coding.encode(&world.reading(), &mut inputs)?;
     let mut progress = Progress::new(schedule);
@@ -142,7 +165,7 @@ pub fn run(
         log.r_internal.push(report.r_internal);
         log.prediction.push(report.prediction);
         log.n_winners
-            .push(report.winners.iter().filter(|&&w| w).count() as u16);
+            .push(report.winners.iter().filter(|&&w| w).count() as u32);
         if cfg.record_g {
             log.g.extend_from_slice(report.g);
         }
