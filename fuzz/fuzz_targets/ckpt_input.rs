@@ -44,7 +44,7 @@ pub fn mutated(b: &mut Bytes<'_>) -> Vec<u8> {
     };
     let zeros = vec![0.25f32; cfg.n_inputs];
     for t in 0..b.u8() % 8 {
-        let _ = net.step(&zeros, Some(if t % 3 == 0 { -1.0 } else { 0.8 }));
+        let _ = net.step(&zeros, Some(if t.is_multiple_of(3) { -1.0 } else { 0.8 }));
     }
     let bytes = checkpoint::encode(&net);
     let mut body = bytes[24..].to_vec();
@@ -60,7 +60,7 @@ pub fn mutated(b: &mut Bytes<'_>) -> Vec<u8> {
             _ => body[pos] = b.u8(),
         }
     }
-    if b.u8() % 4 == 0 {
+    if b.u8().is_multiple_of(4) {
         // Keep the original header: length and CRC no longer match.
         let mut out = bytes[..24].to_vec();
         out.extend_from_slice(&body);
