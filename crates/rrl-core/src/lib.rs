@@ -55,7 +55,7 @@ pub const MAX_INTERNAL: f32 = 1e9;
 pub use error::Error;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;
-pub use state::{NetworkState, SUM_TOLERANCE};
+pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};
 
 /// Action indices of SPEC 3: `{Left, Straight, Right} × {Forward, Reverse}`.
 pub mod actions {

@@ -332,7 +332,7 @@ impl Network {
             // diverging predictor is refused before any state changes.
             predictor::learn_into(&st.pred_w, &st.pred_trace, c.mu, r, &mut sc.pred_w_new);
             p_after = predictor::predict(&sc.g_new, &sc.pred_w_new, act);
-            if !p_after.is_finite() {
+            if !p_after.is_finite() || sc.pred_w_new.iter().any(|w| !w.is_finite()) {
                 return Err(Error::NumericalOverflow {
                     quantity: "prediction",
                 });

@@ -10,6 +10,40 @@ use crate::{Error, NetworkConfig};
 /// [`NetworkState::validate`]: f32 rounding of a normalised sum is far below this.
 pub const SUM_TOLERANCE: f32 = 1e-4;
 
+/// Largest magnitudes a state may hold, per key. A step with inputs and rewards within
+/// [`crate::MAX_INPUT`] / [`crate::MAX_REWARD`] cannot produce more (e ≤ I·G·W ≤ 10^12,
+/// G ≤ max Z ≤ 10^6 + noise), and from these bounds no product of the next step can
+/// overflow; a state from outside (`set_state`, a checkpoint) that exceeds them is
+/// refused rather than stepped into infinity.
+pub const STATE_BOUNDS: [(&str, f32); 8] = [
+    ("elig_in", 1e13),
+    ("elig_out", 1e13),
+    ("max_z", 1e7),
+    ("g", 1e7),
+    ("pred_trace", 1e20),
+    ("pred_w", 1e30),
+    ("solid", 1e30),
+    ("p", 1e37),
+];
+
+fn bound(key: &str) -> f32 {
+    STATE_BOUNDS
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map_or(f32::MAX, |&(_, b)| b)
+}
+
+fn within(key: &'static str, v: &[f32]) -> Result<(), Error> {
+    let b = bound(key);
+    if v.iter().any(|x| x.abs() > b) {
+        return invalid(
+            key,
+            "a value larger than any step can produce (see STATE_BOUNDS)",
+        );
+    }
+    Ok(())
+}
+
 /// SPEC 1.1's state. Matrices are row-major: `w_in[i * n_feat + j]` is W_ij,
 /// `w_out[j * n_act + k]` is W'_jk.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +133,7 @@ impl NetworkState {
         ] {
             shape(key, v.len(), n_feat)?;
             all_finite(key, v)?;
+            within(key, v)?;
         }
         if self.solid.iter().any(|&s| s < 0.0) {
             return invalid("solid", "negative (R̄ only accumulates max(R', 0)·G ≥ 0)");
@@ -109,6 +144,7 @@ impl NetworkState {
         if !self.p.is_finite() {
             return invalid("p", "NaN or infinite");
         }
+        within("p", &[self.p])?;
         if self.action < -1 || self.action >= n_act as i32 {
             return invalid("action", "outside -1 .. n_actions");
         }
@@ -204,6 +240,7 @@ fn check_weights(
 
 fn check_trace(key: &'static str, e: &[f32], mask: &[bool]) -> Result<(), Error> {
     all_finite(key, e)?;
+    within(key, e)?;
     if e.iter().zip(mask).any(|(&x, &on)| !on && x != 0.0) {
         return invalid(key, "non-zero eligibility off its mask");
     }

@@ -207,3 +207,29 @@ fn a_diverging_predictor_is_refused_before_the_state_changes() {
     );
     assert!(n.state().validate(n.config()).is_ok());
 }
+
+#[test]
+fn finite_but_absurd_states_are_refused_by_name() {
+    // Reviews found two ways in: a huge trace of an inactive feature (B.5 then writes
+    // W̄ = inf) and a huge eligibility on the mask (eq. 12 then zeroes a column).
+    let mut n = net();
+    n.step(&[0.3; 22], None).unwrap();
+    let good = n.state().clone();
+    let mut s = good.clone();
+    s.pred_trace[7] = 3.0e38;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState {
+            key: "pred_trace",
+            ..
+        })
+    ));
+    let mut s = good.clone();
+    let on = s.mask_in.iter().position(|&m| m).unwrap();
+    s.elig_in[on] = 3.0e38;
+    assert!(matches!(
+        n.set_state(s),
+        Err(Error::InvalidState { key: "elig_in", .. })
+    ));
+    assert_eq!(n.state(), &good);
+}
