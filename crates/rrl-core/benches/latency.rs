@@ -13,7 +13,7 @@ use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use rrl_core::{Network, NetworkConfig, NoiseRng};
+use rrl_core::{Network, NetworkConfig};
 
 /// Tracks the bytes currently allocated and their peak.
 struct Counting;
@@ -54,23 +54,8 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// 64 input vectors shaped like SPEC 2's coding (as `benches/step.rs`).
-fn inputs(n_in: usize) -> Vec<Vec<f32>> {
-    let mut rng = NoiseRng::seed_from_u64(42);
-    (0..64)
-        .map(|_| {
-            (0..n_in)
-                .map(|i| {
-                    if i < 2 {
-                        f32::from(u8::from(rng.bernoulli(0.1)))
-                    } else {
-                        rng.unit()
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
+mod common;
+use common::inputs;
 
 /// Policy 3B-like rewards on a fixed schedule.
 fn reward(t: usize) -> Option<f32> {

@@ -5,26 +5,11 @@
 //! `step/10k`, `step/100k` grow the field to show cost linear in the synapse count.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use rrl_core::{Network, NetworkConfig, NoiseRng};
+use rrl_core::{Network, NetworkConfig};
 use std::hint::black_box;
 
-/// 64 input vectors shaped like SPEC 2's coding: bumpers 0/1, Gaussian units in (0, 1].
-fn inputs(n_in: usize) -> Vec<Vec<f32>> {
-    let mut rng = NoiseRng::seed_from_u64(42);
-    (0..64)
-        .map(|_| {
-            (0..n_in)
-                .map(|i| {
-                    if i < 2 {
-                        f32::from(u8::from(rng.bernoulli(0.1)))
-                    } else {
-                        rng.unit()
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
+mod common;
+use common::inputs;
 
 /// A network warmed up for 500 steps, so that traces and weights are not trivial.
 fn warmed(cfg: NetworkConfig, xs: &[Vec<f32>]) -> Network {
