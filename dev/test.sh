@@ -16,7 +16,7 @@ cargo clippy --workspace --all-targets -- -D warnings
 
 step "Rust: tests"
 cargo test --workspace
-cargo test -p rrl-core --features serde,checkpoint --test serde --test checkpoint --test regressions
+cargo test -p rrl-core --features serde,checkpoint,json --test serde --test checkpoint --test regressions
 
 step "Rust: rrl-core without std (no_std + alloc)"
 cargo build -p rrl-core --no-default-features

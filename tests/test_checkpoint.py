@@ -63,3 +63,16 @@ def test_a_failed_save_leaves_the_previous_checkpoint(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["net.rrl"]
     with pytest.raises(rrl.FileError, match="cannot read"):
         rrl.Network.load(tmp_path / "nope.rrl")
+
+
+def test_json_export_for_inspection() -> None:
+    import json
+
+    net = rrl.Network(n_features=20, seed=4)
+    drive(net, 0, 10)
+    doc = json.loads(net.to_json())
+    assert doc["format_version"] == 1
+    assert set(doc["state"]) == set(rrl.STATE_KEYS)
+    assert doc["config"]["n_features"] == 20
+    w = np.asarray(doc["state"]["w_in"], np.float32).reshape(22, 20)
+    np.testing.assert_array_equal(w, net.state()["w_in"])

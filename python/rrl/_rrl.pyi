@@ -346,6 +346,8 @@ class Network:
         """Load a checkpoint; bad files raise ``CheckpointError``."""
     def to_bytes(self) -> bytes:
         """The checkpoint as bytes."""
+    def to_json(self) -> str:
+        """The checkpoint as JSON, for inspection."""
     @staticmethod
     def from_bytes(data: bytes) -> Network:
         """A network from checkpoint bytes."""

@@ -95,6 +95,22 @@ pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
     Network::from_parts(p.config, p.state, NoiseRng::from_state(p.rng, p.rng_spare))
 }
 
+/// The checkpoint's content as pretty JSON, for inspection: `format_version`,
+/// `config`, `state` (SPEC 1.1's keys, matrices row-major as flat arrays) and the
+/// generator. Not a second format: load checkpoints with [`decode`].
+#[cfg(feature = "json")]
+pub fn to_json(net: &Network) -> String {
+    let (rng, rng_spare) = net.rng().to_state();
+    let doc = serde_json::json!({
+        "format_version": FORMAT_VERSION,
+        "config": net.config(),
+        "state": net.state(),
+        "rng": rng,
+        "rng_spare": rng_spare,
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
 /// CRC-32 (IEEE 802.3, reflected, as zip and PNG use).
 pub fn crc32(data: &[u8]) -> u32 {
     let mut crc = !0u32;

@@ -124,3 +124,39 @@ fn atomic_write_replaces_the_file_and_a_failed_write_leaves_it() {
     assert_eq!(leftovers.len(), 1, "a temporary file was left behind");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[cfg(feature = "json")]
+#[test]
+fn the_json_export_holds_the_spec_keys_and_round_trips_the_state() {
+    let mut net = Network::new(NetworkConfig::with_sizes(4, 10, 3), 3).unwrap();
+    advance_small(&mut net);
+    let doc: serde_json::Value = serde_json::from_str(&checkpoint::to_json(&net)).unwrap();
+    assert_eq!(doc["format_version"], 1);
+    for key in [
+        "w_in",
+        "mask_in",
+        "w_out",
+        "mask_out",
+        "elig_in",
+        "elig_out",
+        "max_z",
+        "pred_w",
+        "pred_trace",
+        "solid",
+        "g",
+        "p",
+        "has_prev",
+        "action",
+    ] {
+        assert!(doc["state"].get(key).is_some(), "{key} missing");
+    }
+    let state: rrl_core::NetworkState = serde_json::from_value(doc["state"].clone()).unwrap();
+    assert_eq!(&state, net.state());
+}
+
+#[cfg(feature = "json")]
+fn advance_small(net: &mut Network) {
+    for t in 0..20 {
+        net.step(&[(t % 4) as f32 / 4.0; 4], Some(0.8)).unwrap();
+    }
+}

@@ -235,6 +235,11 @@ impl PyNetwork {
         })
     }
 
+    /// The checkpoint as pretty JSON, for inspection (load checkpoints with `load`).
+    fn to_json(&self) -> String {
+        rrl_core::checkpoint::to_json(&self.inner)
+    }
+
     /// The checkpoint as bytes (what `save` writes).
     fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
         pyo3::types::PyBytes::new(py, &rrl_core::checkpoint::encode(&self.inner))
