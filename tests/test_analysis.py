@@ -1,0 +1,83 @@
+"""rrl.analysis on hand-made metrics: each statistic on a case whose answer is known."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rrl import analysis
+
+
+def frame(**cols: object) -> pd.DataFrame:
+    n = len(next(iter(cols.values())))  # type: ignore[arg-type]
+    base = {
+        "step": np.arange(n),
+        "reward": np.zeros(n),
+        "r_internal": np.zeros(n),
+        "action": np.ones(n, int),
+        "hit": np.zeros(n, bool),
+        "bumper_front": np.zeros(n, bool),
+        "x": np.zeros(n),
+        "y": np.zeros(n),
+    }
+    base.update(cols)  # type: ignore[arg-type]
+    return pd.DataFrame(base)
+
+
+def test_steps_to_competence_is_the_first_clean_window() -> None:
+    hit = np.zeros(400, bool)
+    hit[:150:5] = True  # a hit every 5th step until 150
+    m = frame(hit=hit)
+    t = analysis.steps_to_competence(m, rate=0.02, window=100)
+    assert t is not None and 145 <= t <= 250
+    assert analysis.steps_to_competence(frame(hit=np.ones(300, bool))) is None
+
+
+def test_departure_step_finds_a_lasting_gap_and_includes_the_last_start() -> None:
+    reward = np.full(300, 0.8)
+    r_int = np.where(np.arange(300) >= 100, 0.0, 0.8)
+    assert analysis.departure_step(
+        frame(reward=reward, r_internal=r_int), gap=0.1, window=50
+    ) in range(100, 120)
+    assert analysis.departure_step(frame(reward=reward, r_internal=reward)) is None
+    # A gap that lasts exactly `window` steps at the very end still counts.
+    late = np.where(np.arange(300) >= 299, 0.0, 0.8)
+    assert analysis.departure_step(frame(reward=reward, r_internal=late), gap=0.1, window=1) == 299
+
+
+def test_level_off_needs_a_curve_that_moved() -> None:
+    rising = np.minimum(np.arange(1000) / 300, 1.0)
+    t = analysis.level_off_step(frame(reward=rising), tol=0.1, window=100)
+    assert t is not None and 250 <= t <= 400
+    assert analysis.level_off_step(frame(reward=np.full(1000, 0.5))) is None
+
+
+def test_circling_and_dominant_action() -> None:
+    m = frame(action=np.array([2] * 190 + [1] * 10))
+    assert analysis.dominant_action(m, last=200) == (2, pytest.approx(0.95))
+    assert analysis.circling(m)
+    assert not analysis.circling(frame(action=np.array([1] * 200)))  # straight is not circling
+
+
+def test_bump_and_back_up_cycles_are_detected() -> None:
+    # forward-hit, reverse, forward-hit, reverse, ...
+    actions = np.array([1, 4] * 50)
+    front = np.array([True, False] * 50)
+    m = frame(action=actions, bumper_front=front, hit=front)
+    assert analysis.bump_and_back_up_rate(m, last=100) > 0.9
+    # hits followed by no reverse are not cycles
+    m2 = frame(action=np.ones(100, int), bumper_front=front, hit=front)
+    assert analysis.bump_and_back_up_rate(m2, last=100) == 0.0
+
+
+def test_coverage_uses_the_longer_side() -> None:
+    m = frame(x=np.linspace(0.5, 5.5, 100), y=np.full(100, 2.0))
+    assert analysis.coverage(m, ((0.0, 0.0), (6.0, 4.0)), last=100) == pytest.approx(5 / 6)
+
+
+def test_iqm_and_bootstrap() -> None:
+    v = np.array([0.0, 1.0, 2.0, 3.0, 100.0, 4.0, 5.0, 6.0])
+    assert analysis.iqm(v) == pytest.approx(np.mean([2.0, 3.0, 4.0, 5.0]))
+    lo, hi = analysis.bootstrap_ci(np.arange(20.0), reps=500)
+    assert lo < analysis.iqm(np.arange(20.0)) < hi
