@@ -150,8 +150,9 @@ def sweep(
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     out_path = Path(out)
     all_tasks = tasks(cfg, seed_list, cfg.grid if grid is None else grid, out_path)
-    todo = [t for t in all_tasks if not _done(t)]
-    rows = [_summary_row(t) for t in all_tasks if _done(t)]
+    done = [_done(t) for t in all_tasks]  # reads each run's config once
+    todo = [t for t, d in zip(all_tasks, done, strict=True) if not d]
+    rows = [_summary_row(t) for t, d in zip(all_tasks, done, strict=True) if d]
     if backend not in ("process", "ray"):
         raise InvalidConfig(f"unknown backend `{backend}`; expected `process` or `ray`")
     n_workers = max(1, workers or os.cpu_count() or 1)
