@@ -77,3 +77,17 @@ def test_the_synthetic_demo_network_beats_a_random_policy_on_most_seeds() -> Non
     # one should earn far more on nearly every seed.
     late = [float(np.mean(demo.run(1000, seed).rewards[-300:])) for seed in range(6)]
     assert sum(r > 0.3 for r in late) >= 5, late
+
+
+def test_run_with_a_preset_writes_it_into_the_resolved_config(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    out = tmp_path / "fast"
+    args = ["run", "collision", "--steps", "20", "--preset", "fast-predictor", "--no-plots"]
+    assert cli.main([*args, "--out", str(out)]) == 0
+    saved = json.loads((out / "config.json").read_text())
+    assert saved["preset"] == "fast-predictor" and saved["network"]["mu"] == 0.05
+    assert cli.main(["run", "collision", "--steps", "2", "--preset", "nope"]) == 1
+    assert "unknown preset `nope`" in capsys.readouterr().err

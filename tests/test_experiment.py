@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -120,3 +121,39 @@ def test_bounds_on_seeds_steps_and_recorded_activity() -> None:
     ):
         with pytest.raises(rrl.InvalidConfig):
             load_config(data)
+
+
+def test_a_preset_sets_the_network_fields_it_owns_and_explicit_fields_win() -> None:
+    fast = rrl.load_config("collision", preset="fast-predictor")
+    assert fast.preset == "fast-predictor" and fast.network.mu == 0.05
+    assert fast.network.alpha == rrl.load_config("collision").network.alpha
+    assert rrl.load_config({"preset": "fast-predictor", "network": {"mu": 0.3}}).network.mu == 0.3
+    mine = rrl.load_config("collision", preset="fast-predictor", network__mu=0.02)
+    assert mine.network.mu == 0.02
+    # switching a resolved config back to the paper's preset restores the paper's mu
+    back = rrl.load_config(fast, preset="paper")
+    assert back.preset == "paper" and back.network.mu == 0.01
+
+
+def test_presets_agree_with_network_config_and_paper_is_the_default() -> None:
+    assert rrl.load_config("collision").preset == "paper"
+    assert rrl.PRESETS["paper"].changes == {}
+    assert rrl.NetworkConfig.preset("paper") == rrl.NetworkConfig.paper()
+    for name, preset in rrl.PRESETS.items():
+        cfg = rrl.NetworkConfig.preset(name)
+        for key, value in preset.changes.items():
+            assert getattr(cfg, key) == pytest.approx(value)
+        cfg.validate()
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: rrl.load_config("collision", preset="nope"),
+        lambda: rrl.load_config({"preset": "nope"}),
+        lambda: rrl.NetworkConfig.preset("nope"),
+    ],
+)
+def test_an_unknown_preset_is_refused_by_name(make: Any) -> None:
+    with pytest.raises(rrl.InvalidConfig, match="unknown preset `nope`; presets: paper, fast"):
+        make()

@@ -97,19 +97,22 @@ def random_policy_hit_rate(seeds: range, steps: int = 1000) -> float:
     return float(np.mean(rates))
 
 
-def learned_hit_rates(seeds: range) -> list[float]:
+def learned_hit_rates(seeds: range, preset: str = "paper") -> list[float]:
     """Hit rate over the last 200 of 1000 steps of policy 3B in `room`, per seed."""
     return [
-        float(rrl.run("collision", seed=s, steps=1000).metrics["hit"].tail(200).mean())
+        float(
+            rrl.run("collision", seed=s, steps=1000, preset=preset).metrics["hit"].tail(200).mean()
+        )
         for s in seeds
     ]
 
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 4's test as written: seeds 0-9 give 7/10, not 8/10. Three runs end "
-    "wedged in a corner or in bump-and-back-up cycles (hit rates 0.15, 0.37, 1.0); "
-    "see test_learning_beats_a_random_policy_on_most_of_40_seeds and DEVIATIONS.md",
+    reason="issue 4's test with the paper's parameters: seeds 0-9 give 7/10, not 8/10. "
+    "Three runs end wedged in a corner or in bump-and-back-up cycles (hit rates 0.15, "
+    "0.37, 1.0): with mu = 0.01 the predictor is too slow for R' to leave R (see the "
+    "fast-predictor test below and docs/RESULTS.md)",
 )
 def test_learning_beats_a_random_policy_on_at_least_8_of_10_seeds() -> None:
     # Issue 4's statistical test: 1000 steps of policy 3B in `room`; the hit rate over
@@ -126,3 +129,11 @@ def test_learning_beats_a_random_policy_on_most_of_40_seeds() -> None:
     learned = learned_hit_rates(range(40))
     assert 0.10 < random_rate < 0.2, random_rate
     assert sum(h <= 0.5 * random_rate for h in learned) >= 30, (random_rate, learned)
+
+
+def test_with_the_fast_predictor_preset_learning_beats_a_random_policy_on_8_of_10_seeds() -> None:
+    # Issue 4's test with the shipped `fast-predictor` preset (the paper's parameters,
+    # mu = 0.05; rrl.PRESETS says why): 10 of seeds 0-9 pass, and 40 of seeds 0-39.
+    random_rate = random_policy_hit_rate(range(10))
+    learned = learned_hit_rates(range(10), preset="fast-predictor")
+    assert sum(h <= 0.5 * random_rate for h in learned) >= 8, (random_rate, learned)

@@ -41,7 +41,7 @@ from ._rrl import (
     render,
     validate_car_config,
 )
-from .config import NetworkConfig
+from .config import PRESETS, NetworkConfig, Preset
 from .env import ENV_ID, CarEnv
 from .errors import (
     BlockedPose,
@@ -78,6 +78,7 @@ __all__ = [
     "N_ACTIONS",
     "N_RAW",
     "PARAMETER_NAMES",
+    "PRESETS",
     "SONAR_NAMES",
     "STATE_KEYS",
     "Arena",
@@ -96,6 +97,7 @@ __all__ = [
     "Network",
     "NetworkConfig",
     "NumericalError",
+    "Preset",
     "Reading",
     "RrlError",
     "Run",

@@ -12,6 +12,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from . import __version__
 from .errors import RrlError
@@ -38,14 +39,26 @@ def _add_config(p: argparse.ArgumentParser) -> None:
         help="override a config field (repeatable), e.g. network.alpha=0.2",
     )
     p.add_argument("--steps", type=int, help="control steps (overrides the config)")
+    p.add_argument(
+        "--preset",
+        help="network parameters to start from: paper (default) or fast-predictor "
+        "(rrl.PRESETS); --set network.* still wins",
+    )
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    from .experiment import parse_sets
+
+    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
+    if args.preset is not None:
+        overrides["preset"] = args.preset
+    return overrides
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .experiment import parse_sets
     from .runs import run, summarize
 
-    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
-    r = run(args.config, seed=args.seed, steps=args.steps, **overrides)
+    r = run(args.config, seed=args.seed, steps=args.steps, **_overrides(args))
     out = Path(args.out or f"runs/{r.config.name}-seed{r.config.seed}")
     r.save(out)
     s = summarize(r.metrics)
@@ -61,10 +74,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .experiment import parse_sets
     from .sweep import parse_grid, sweep
 
-    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
+    overrides = _overrides(args)
     grid = parse_grid(args.grid) if args.grid else None
     out = Path(args.out or f"runs/sweep-{Path(args.config).stem}")
     frame = sweep(

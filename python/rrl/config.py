@@ -9,8 +9,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import _rrl
+from .errors import InvalidConfig
 
-__all__ = ["NetworkConfig"]
+__all__ = ["PRESETS", "NetworkConfig", "Preset"]
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,11 @@ class NetworkConfig:
         """Appendix D's parameters, as the Rust core defines them."""
         return cls(**_rrl.paper_config())
 
+    @classmethod
+    def preset(cls, name: str) -> NetworkConfig:
+        """A shipped preset by name (:data:`PRESETS`): ``paper`` or ``fast-predictor``."""
+        return cls.paper().replace(**_preset(name).changes)
+
     def validate(self) -> NetworkConfig:
         """Check every field; raises :class:`rrl.InvalidConfig` naming the first bad one."""
         _rrl.validate_config(**self.to_dict())
@@ -81,3 +87,41 @@ class NetworkConfig:
     def network(self, seed: int = 0) -> _rrl.Network:
         """A new :class:`rrl.Network` with this configuration."""
         return _rrl.Network(seed=seed, **self.to_dict())
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A named set of network parameters: the paper's, with ``changes``."""
+
+    name: str
+    changes: dict[str, float]
+    """The fields that differ from the paper's (Appendix D)."""
+    why: str
+    """What it is for, and the measurement behind it."""
+
+
+PRESETS: dict[str, Preset] = {
+    "paper": Preset("paper", {}, "Appendix D's parameters, unchanged. The default."),
+    "fast-predictor": Preset(
+        "fast-predictor",
+        {"mu": 0.05},
+        "The paper's parameters with the TD predictor's learning rate mu (B.5) raised "
+        "from 0.01 to 0.05. With the paper's mu the predictor needs ~40 steps to learn a "
+        "state's value, so R' stays close to R (mu = 0 gives the same results) and a car "
+        "keeps repeating what it was rewarded for: corner traps under policy 3B and "
+        "wall-bound straight runs under the exploration policy. Measured over 40 seeds "
+        "(docs/RESULTS.md, 'Where the paper's numbers are not reached'): collision "
+        "avoidance at 1000 steps, runs with a final hit rate at most half a random "
+        "policy's go from 33/40 to 40/40; exploration at 2000 steps, final reward from "
+        "-0.45 to +0.11 and steps to competence reached by 93% of seeds instead of 5%.",
+    ),
+}
+"""Shipped presets. ``paper`` is the default and is never altered to fit a result."""
+
+
+def _preset(name: str) -> Preset:
+    try:
+        return PRESETS[name]
+    except KeyError:
+        known = ", ".join(PRESETS)
+        raise InvalidConfig(f"unknown preset `{name}`; presets: {known}") from None

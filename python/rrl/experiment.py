@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
 from . import _rrl
-from .config import NetworkConfig
+from .config import PRESETS, NetworkConfig
 from .errors import InvalidConfig
 
 if sys.version_info >= (3, 11):
@@ -197,6 +197,9 @@ class ExperimentConfig(_Strict):
 
     name: str = "experiment"
     """A label for the run directory and reports."""
+    preset: str = "paper"
+    """Network parameters to start from (``rrl.PRESETS``): ``paper`` (Appendix D, the
+    default) or ``fast-predictor``; fields set in ``[network]`` win over the preset."""
     steps: int = Field(2000, ge=1, le=10**8)
     """Control steps to run."""
     seed: int = Field(0, ge=0, lt=2**64)
@@ -214,6 +217,19 @@ class ExperimentConfig(_Strict):
     """Default parameter grid for ``rrl sweep`` (``"network.alpha" = [0.05, 0.1]``)."""
     base_dir: str | None = None
     """Folder that relative arena paths are resolved against (set by the loader)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_from_preset(cls, data: Any) -> Any:
+        if not isinstance(data, dict) or "preset" not in data:
+            return data
+        name = data["preset"]
+        if name not in PRESETS:
+            raise ValueError(f"unknown preset `{name}`; presets: {', '.join(PRESETS)}")
+        network = dict(data.get("network") or {})
+        for key, value in PRESETS[name].changes.items():
+            network.setdefault(key, value)
+        return {**data, "network": network}
 
     @model_validator(mode="after")
     def _check_with_the_core(self) -> ExperimentConfig:
@@ -277,6 +293,17 @@ def _check_path(key: str) -> None:
         raise InvalidConfig(f"unknown field `{key}`; `{section}` has: {', '.join(known)}")
 
 
+def switch_preset(data: dict[str, Any], name: Any) -> dict[str, Any]:
+    """``data`` with preset ``name``: every network field that some preset sets takes
+    this preset's value (``paper``'s where this one keeps the paper's)."""
+    if name not in PRESETS:
+        raise InvalidConfig(f"unknown preset `{name}`; presets: {', '.join(PRESETS)}")
+    owned = {k for p in PRESETS.values() for k in p.changes}
+    paper = NetworkConfig().to_dict()  # the paper's defaults, as written in config.py
+    values = {k: PRESETS[name].changes.get(k, paper[k]) for k in owned}
+    return {**data, "preset": name, "network": {**(data.get("network") or {}), **values}}
+
+
 def parse_value(text: str) -> Any:
     """A command-line value: a TOML literal (``0.2``, ``true``, ``"lab"``, ``[1, 2]``),
     or the bare text when it is not one (``lab``)."""
@@ -290,7 +317,11 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[
     """Set ``section.field`` (or ``field``) keys into a config dict. Values are taken as
     they are (command-line text is parsed once, by :func:`parse_sets`)."""
     out: dict[str, Any] = json.loads(json.dumps(data))
+    if "preset" in overrides:  # first, so that network.* overrides win over it
+        out = switch_preset(out, overrides["preset"])
     for key, value in overrides.items():
+        if key == "preset":
+            continue
         _check_path(key)
         section, _, field = key.partition(".")
         if field:
