@@ -28,7 +28,7 @@ from .errors import InvalidConfig
 from .experiment import ExperimentConfig, apply_overrides, load_config, parse_value
 from .runs import run
 
-__all__ = ["Task", "expand_grid", "parse_grid", "sweep", "tasks"]
+__all__ = ["Task", "expand_grid", "parse_grid", "run_tasks", "sweep", "tasks"]
 
 
 def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
@@ -150,11 +150,29 @@ def sweep(
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     out_path = Path(out)
     all_tasks = tasks(cfg, seed_list, cfg.grid if grid is None else grid, out_path)
+    frame = run_tasks(
+        all_tasks, workers=workers, backend=backend, ray_address=ray_address, progress=progress
+    )
+    out_path.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(out_path / "summary.csv", index=False)
+    return frame
+
+
+def run_tasks(
+    all_tasks: Sequence[Task],
+    *,
+    workers: int | None = None,
+    backend: str = "process",
+    ray_address: str | None = None,
+    progress: bool = True,
+) -> pd.DataFrame:
+    """Run the tasks that are not finished yet (of any configs: a study mixes several),
+    and return one summary row per task, sorted by variant and seed."""
+    if backend not in ("process", "ray"):
+        raise InvalidConfig(f"unknown backend `{backend}`; expected `process` or `ray`")
     done = [_done(t) for t in all_tasks]  # reads each run's config once
     todo = [t for t, d in zip(all_tasks, done, strict=True) if not d]
     rows = [_summary_row(t) for t, d in zip(all_tasks, done, strict=True) if d]
-    if backend not in ("process", "ray"):
-        raise InvalidConfig(f"unknown backend `{backend}`; expected `process` or `ray`")
     n_workers = max(1, workers or os.cpu_count() or 1)
     if backend == "ray":
         results = _ray(todo, ray_address)
@@ -162,13 +180,11 @@ def sweep(
         results = (_execute(t) for t in todo)
     else:
         results = _process_pool(todo, n_workers)
-    rows.extend(_progress(results, len(todo), cfg.steps, progress))
+    steps = max((int(t.config["steps"]) for t in todo), default=0)
+    rows.extend(_progress(results, len(todo), steps, progress))
     if not rows:
         raise InvalidConfig("the sweep has no runs (no seeds?)")
-    frame = pd.DataFrame(rows).sort_values(["variant", "seed"]).reset_index(drop=True)
-    out_path.mkdir(parents=True, exist_ok=True)
-    frame.to_csv(out_path / "summary.csv", index=False)
-    return frame
+    return pd.DataFrame(rows).sort_values(["variant", "seed"]).reset_index(drop=True)
 
 
 def _progress(
