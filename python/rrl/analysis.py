@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+Bounds = tuple[tuple[float, float], tuple[float, float]]
+
 FORWARD = (0, 1, 2)
 REVERSE = (3, 4, 5)
 
@@ -107,9 +109,7 @@ def bump_and_back_up_rate(metrics: pd.DataFrame, last: int = 500) -> float:
     return cycles / len(hits)
 
 
-def coverage(
-    metrics: pd.DataFrame, bounds: tuple[tuple[float, float], tuple[float, float]], last: int = 100
-) -> float:
+def coverage(metrics: pd.DataFrame, bounds: Bounds, last: int = 100) -> float:
     """Fraction of the arena's longer side spanned by the car's path over the last
     ``last`` steps (the paper: "makes use of the entire length of the room")."""
     (x0, y0), (x1, y1) = bounds
@@ -142,3 +142,44 @@ def bootstrap_ci(
     boots = [f(rng.choice(v, size=len(v), replace=True)) for _ in range(reps)]
     a = (1 - level) / 2
     return float(np.quantile(boots, a)), float(np.quantile(boots, 1 - a))
+
+
+CHECKPOINTS = (100, 300, 600, 2000)
+"""Steps at which issue 5 reports the learning curves (IQM over seeds)."""
+
+
+def window_mean(metrics: pd.DataFrame, column: str, end: int, window: int = 100) -> float:
+    """Mean of ``column`` over the ``window`` steps that end at step ``end`` (NaN when
+    the run is shorter): the curve's value "at" a step."""
+    return mean_between(metrics, column, end - window, end) if len(metrics) >= end else np.nan
+
+
+def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, float]:
+    """Every number the results report reads from one run, by name. A step that was
+    never reached is NaN; columns a controller does not log (R', for a baseline) give
+    NaN too. ``bounds`` (the arena's) adds the exploration's ``coverage``."""
+    nan = float("nan")
+
+    def step_or_nan(s: int | None) -> float:
+        return nan if s is None else float(s)
+
+    has_r = "r_internal" in metrics
+    out = {
+        "competence": step_or_nan(steps_to_competence(metrics)),
+        "departure": step_or_nan(departure_step(metrics)) if has_r else nan,
+        "level_off": step_or_nan(level_off_step(metrics)),
+        "nonnegative": step_or_nan(first_nonnegative_step(metrics)),
+        "final_hit": float(metrics["hit"].tail(200).mean()),
+        "final_reward": float(metrics["reward"].tail(200).mean()),
+        "last100_reward": float(metrics["reward"].tail(100).mean()),
+        "last100_hits": float(metrics["hit"].tail(100).sum()),
+        "circling": float(circling(metrics)),
+        "bump_and_back_up": bump_and_back_up_rate(metrics),
+        "dominant_share": dominant_action(metrics)[1],
+    }
+    for t in CHECKPOINTS:
+        out[f"reward@{t}"] = window_mean(metrics, "reward", t)
+        out[f"hit@{t}"] = window_mean(metrics, "hit", t)
+    if bounds is not None:
+        out["coverage"] = coverage(metrics, bounds)
+    return out
