@@ -136,9 +136,21 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
+    if args.full:
+        from .results import write_results
+
+        doc = write_results(
+            Path(args.doc),
+            Path(args.runs),
+            seeds=args.seeds or 20,
+            steps=args.steps,
+            workers=args.workers,
+        )
+        print(f"wrote {doc}")
+        return 0
     from .reproduce import reproduce
 
-    report = reproduce(Path(args.out), seeds=args.seeds, steps=args.steps, full=args.full)
+    report = reproduce(Path(args.out), seeds=args.seeds or 10, steps=args.steps)
     print(f"wrote {report}")
     return 0
 
@@ -201,9 +213,19 @@ def parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("reproduce", help="run the paper's experiments and write a report")
     rp.add_argument("--out", default="reports/paper", help="report folder (reports/paper)")
-    rp.add_argument("--seeds", type=int, default=10, help="seeds per experiment (10)")
+    rp.add_argument("--seeds", type=int, help="seeds per experiment (10; --full: 20)")
     rp.add_argument("--steps", type=int, default=2000, help="steps per run (2000)")
-    rp.add_argument("--full", action="store_true", help="the full study (more seeds, arenas)")
+    rp.add_argument(
+        "--full",
+        action="store_true",
+        help="issue 5's whole study (presets, ablations, sensitivity, arenas, baselines) "
+        "written to --doc",
+    )
+    rp.add_argument(
+        "--doc", default="docs/RESULTS.md", help="--full: the document (docs/RESULTS.md)"
+    )
+    rp.add_argument("--runs", default="runs/results", help="--full: run folders (runs/results)")
+    rp.add_argument("--workers", type=int, help="--full: processes (default: every core)")
     rp.set_defaults(func=_cmd_reproduce)
 
     d = sub.add_parser(

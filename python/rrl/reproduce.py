@@ -273,14 +273,12 @@ def reproduce(
     out: Path,
     seeds: int = 10,
     steps: int = 2000,
-    full: bool = False,
     progress: Callable[[str], None] = print,
 ) -> Path:
     """Run the experiments and write ``out/report.md`` with figures; returns its path."""
     from . import plots
 
     out.mkdir(parents=True, exist_ok=True)
-    seeds = max(seeds, 20) if full else seeds
     runs = out / "runs"
     progress(f"policies 1, 2, 3A, 3B x {seeds} seeds ...")
     pol = sweep("policies", seeds=seeds, out=runs / "policies", steps=steps, progress=False)
@@ -311,7 +309,7 @@ def reproduce(
 
     text = f"""# rrl reproduces Fagg, Lotspeich, Hoff & Bekey
 
-Command: `rrl reproduce --out {out} --seeds {seeds} --steps {steps}{" --full" if full else ""}`.
+Command: `rrl reproduce --out {out} --seeds {seeds} --steps {steps}`.
 Each number is the median over {seeds} seeds (IQR in brackets) of a quantity read from
 the logs by `rrl.analysis`; the rule that decides "matched" is in the last column.
 The runs behind every number are in `runs/` (the command above recreates them bit for

@@ -1,0 +1,146 @@
+"""The other controllers of issue 5's comparison, run on the same world and teacher.
+
+Each method is a function ``f(arena, teacher, steps, seed) -> metrics`` that learns
+online for ``steps`` control steps and returns per-step metrics with the columns of
+an ``rrl.run`` it can log (``step, reward, action, hit, bumper_front, bumper_rear, x,
+y, heading``); ``rrl.analysis.measures`` reads them like rrl's own runs. A run is
+cached as ``<out>/<method>/<experiment>/seed-<n>.parquet`` (with its wall time in the
+parquet metadata), so an interrupted study resumes. The deep baselines need
+``pip install 'rrl[sb3]'`` (torch); without it they are reported as unavailable.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import json
+import multiprocessing
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from . import analysis
+
+TEACHERS = {"collision": "policy3b", "exploration": "exploration"}
+"""The teacher of each of the paper's experiments (both in ``room``)."""
+
+
+@dataclass(frozen=True)
+class Method:
+    """A controller to compare with rrl."""
+
+    name: str
+    module: str
+    function: str
+    kind: str
+    """``baseline`` (what a user would pick instead) or ``ablation`` (rrl's rule changed)."""
+    needs: str | None = None
+    """A module that must be importable (the deep baselines need stable_baselines3)."""
+
+    def available(self) -> bool:
+        """Whether this method can run here."""
+        return self.needs is None or importlib.util.find_spec(self.needs) is not None
+
+    def resolve(self) -> Callable[..., pd.DataFrame]:
+        """The function that runs it."""
+        fn: Callable[..., pd.DataFrame] = getattr(
+            importlib.import_module(self.module), self.function
+        )
+        return fn
+
+
+METHODS = (
+    Method("localist code (rrl's rule)", "rrl.ablations", "localist", "ablation"),
+    Method("distributed (backprop actor-critic)", "rrl.ablations", "backprop", "ablation"),
+    Method("Q-learning (tabular)", "rrl.baselines", "q_learning", "baseline"),
+    Method("SARSA(lambda) (tile coding)", "rrl.baselines", "sarsa_lambda", "baseline"),
+    Method("DQN (SB3)", "rrl.baselines_sb3", "dqn", "baseline", needs="stable_baselines3"),
+    Method("PPO (SB3)", "rrl.baselines_sb3", "ppo", "baseline", needs="stable_baselines3"),
+)
+
+
+def _slug(name: str) -> str:
+    return "".join(c if c.isalnum() else "-" for c in name).strip("-").lower()
+
+
+@dataclass(frozen=True)
+class MethodRun:
+    method: Method
+    experiment: str
+    seed: int
+    steps: int
+    path: str
+
+
+def _execute(task: MethodRun) -> str:
+    fn = task.method.resolve()
+    t0 = time.perf_counter()
+    metrics = fn(arena="room", teacher=TEACHERS[task.experiment], steps=task.steps, seed=task.seed)
+    wall = time.perf_counter() - t0
+    table = pa.Table.from_pandas(metrics, preserve_index=False)
+    meta = {**(table.schema.metadata or {}), b"rrl": json.dumps({"wall_time": wall}).encode()}
+    path = Path(task.path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    pq.write_table(table.replace_schema_metadata(meta), tmp)
+    tmp.replace(path)  # atomic: a cached file is always a finished run
+    return task.path
+
+
+def _finished(task: MethodRun) -> bool:
+    p = Path(task.path)
+    return p.exists() and pq.read_metadata(p).num_rows == task.steps
+
+
+def run_methods(
+    methods: Sequence[Method],
+    experiments: Sequence[str],
+    seeds: Sequence[int],
+    steps: int,
+    out: Path,
+    workers: int = 2,
+) -> list[MethodRun]:
+    """Run every (available method, experiment, seed) not cached yet; all the runs."""
+    runs = [
+        MethodRun(m, e, s, steps, str(out / _slug(m.name) / e / f"seed-{s}.parquet"))
+        for m in methods
+        if m.available()
+        for e in experiments
+        for s in seeds
+    ]
+    todo = [r for r in runs if not _finished(r)]
+    if workers <= 1 or len(todo) <= 1:
+        for r in todo:
+            _execute(r)
+    else:
+        method = "fork" if sys.platform.startswith("linux") else "spawn"
+        ctx = multiprocessing.get_context(method)
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            list(pool.map(_execute, todo))
+    return runs
+
+
+def method_measures(runs: Sequence[MethodRun]) -> pd.DataFrame:
+    """``analysis.measures`` of each run, with method, experiment, seed and µs/step."""
+    rows: list[dict[str, Any]] = []
+    for r in runs:
+        table = pq.read_table(r.path)
+        meta = json.loads((table.schema.metadata or {})[b"rrl"])
+        metrics = table.to_pandas()
+        row = {
+            "method": r.method.name,
+            "kind": r.method.kind,
+            "experiment": r.experiment,
+            "seed": r.seed,
+            "us_per_step": 1e6 * meta["wall_time"] / len(metrics),
+        }
+        rows.append({**row, **analysis.measures(metrics)})
+    return pd.DataFrame(rows)

@@ -1,0 +1,291 @@
+"""``rrl reproduce --full``: the study of issue 5, written to ``docs/RESULTS.md``.
+
+Top to bottom: run (or resume) every variant of ``rrl.study`` and every method of
+``rrl.methods`` on the same seeds, read each run into ``rrl.analysis.measures``, and
+write the tables and figures. Every number in the document comes from those runs;
+the prose that interprets them (:mod:`rrl.results_text`) computes every number it quotes.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+from . import analysis, claims, methods, study, study_plots
+from .claims import fmt_iqm, fmt_steps
+from .results_text import findings, method_notes
+
+EXPERIMENTS = ("collision", "exploration")
+MAIN_VARIANT = {"collision": "policy 3B", "exploration": "exploration"}
+
+
+def _md(frame: pd.DataFrame) -> str:
+    cols = list(frame.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += [
+        "| " + " | ".join(str(v) for v in row) + " |" for row in frame.itertuples(index=False)
+    ]
+    return "\n".join(lines)
+
+
+def _summary(d: pd.DataFrame, name: str) -> dict[str, str]:
+    return {
+        "method": name,
+        "steps to competence": fmt_steps(d["competence"]),
+        "final hit rate": fmt_iqm(d["final_hit"], pct=True),
+        "final reward": fmt_iqm(d["final_reward"]),
+        "µs / step": f"{d['us_per_step'].median():.0f}",
+    }
+
+
+def _main_runs(m: pd.DataFrame, experiment: str, preset: str) -> pd.DataFrame:
+    sel = (m["group"] == "reproduction") & (m["experiment"] == experiment) & (m["preset"] == preset)
+    return m[sel & (m["variant"] == MAIN_VARIANT[experiment])]
+
+
+def headline(m: pd.DataFrame, mm: pd.DataFrame, experiment: str) -> pd.DataFrame:
+    """rrl with both presets, then every other method, on one experiment."""
+    rows = [
+        _summary(_main_runs(m, experiment, p), f"rrl, `{p}` preset") for p in study.PRESET_NAMES
+    ]
+    d = mm[mm["experiment"] == experiment]
+    rows += [_summary(d[d["method"] == name], name) for name in dict.fromkeys(d["method"])]
+    return pd.DataFrame(rows)
+
+
+def claims_table(m: pd.DataFrame) -> pd.DataFrame:
+    """Each of the paper's claims, checked on each preset's runs."""
+    rows = []
+    for c in claims.CLAIMS:
+        row = {"exp.": c.experiment, "claim": c.claim, "paper": c.paper, "rule": c.rule}
+        exp = "collision" if c.experiment == "1" else "exploration"
+        for p in study.PRESET_NAMES:
+            every = m[(m["group"] == "reproduction") & (m["preset"] == p)]
+            ours, ok = c.measure(_main_runs(m, exp, p), every)
+            verdict = "" if ok is None else (" — matched" if ok else " — **not matched**")
+            row[f"`{p}`"] = ours + verdict
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def curves_table(m: pd.DataFrame) -> pd.DataFrame:
+    """IQM [95% CI] of the reward and hit rate over the 100 steps ending at each checkpoint."""
+    rows = []
+    for exp in EXPERIMENTS:
+        for p in study.PRESET_NAMES:
+            d = _main_runs(m, exp, p)
+            for col, pct in (("reward", False), ("hit", True)):
+                row = {"experiment": exp, "preset": p, "measure": col}
+                for t in (100, 300, 600, 2000):
+                    row[f"step {t}"] = fmt_iqm(d[f"{col}@{t}"], pct=pct)
+                rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def policies_table(m: pd.DataFrame, preset: str) -> pd.DataFrame:
+    d = m[
+        (m["group"] == "reproduction") & (m["experiment"] == "collision") & (m["preset"] == preset)
+    ]
+    rows = []
+    for label in ("policy 1", "policy 2", "policy 3A", "policy 3B"):
+        r = d[d["variant"] == label]
+        rows.append(
+            {
+                "policy": label,
+                **{k: v for k, v in _summary(r, label).items() if k not in ("method", "µs / step")},
+                "circling": f"{int(r['circling'].sum())}/{len(r)}",
+                "bump-and-back-up rate (median)": f"{r['bump_and_back_up'].median():.2f}",
+                "dominant action share (median)": f"{r['dominant_share'].median():.2f}",
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def group_table(m: pd.DataFrame, mm: pd.DataFrame, group: str) -> pd.DataFrame:
+    """Ablations or arenas: every variant, per experiment and preset."""
+    rows = []
+    for exp in EXPERIMENTS:
+        for p in study.PRESET_NAMES:
+            d = m[(m["group"] == group) & (m["experiment"] == exp) & (m["preset"] == p)]
+            for label in dict.fromkeys(d["variant"]):
+                s = _summary(d[d["variant"] == label], label)
+                rows.append({"experiment": exp, "preset": p, **s})
+        if group == "ablation":
+            d = mm[(mm["kind"] == "ablation") & (mm["experiment"] == exp)]
+            for name in dict.fromkeys(d["method"]):
+                rows.append(
+                    {"experiment": exp, "preset": "—", **_summary(d[d["method"] == name], name)}
+                )
+    out = pd.DataFrame(rows)
+    return out.rename(columns={"method": "variant"})
+
+
+def sensitivity_table(m: pd.DataFrame) -> pd.DataFrame:
+    """Per sensitivity setting: does it reach the paper's results? Experiment 1: at least
+    90% of seeds reach competence, median by step 600; experiment 2: IQM reward over the
+    last 100 steps of at least 0.2 (the paper: just below 0.25)."""
+    d = m[m["group"] == "sensitivity"]
+    rows = []
+    for (axis, value, preset), g in d.groupby(["axis", "value", "preset"], sort=False):
+        c, e = g[g["experiment"] == "collision"], g[g["experiment"] == "exploration"]
+        comp = c["competence"]
+        reach1 = comp.notna().mean() >= 0.9 and claims.censored_median(comp) <= 600
+        reach2 = analysis.iqm(e["last100_reward"]) >= 0.2
+        rows.append(
+            {
+                "setting": f"{axis} = {value:g}",
+                "preset": preset,
+                "exp. 1 competence": fmt_steps(comp),
+                "exp. 1 final hit rate": fmt_iqm(c["final_hit"], pct=True),
+                "exp. 2 reward, last 100": fmt_iqm(e["last100_reward"]),
+                "exp. 2 competence": fmt_steps(e["competence"]),
+                "reaches 1": "yes" if reach1 else "no",
+                "reaches 2": "yes" if reach2 else "no",
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def write_results(
+    doc: Path = Path("docs/RESULTS.md"),
+    runs: Path = Path("runs/results"),
+    seeds: int = 20,
+    steps: int = 2000,
+    workers: int | None = None,
+    progress: Callable[[str], None] = print,
+) -> Path:
+    """Run the whole study and write ``doc`` with its figures beside it."""
+    figs = doc.parent / "figures"
+    figs.mkdir(parents=True, exist_ok=True)
+    seed_list = list(range(seeds))
+    vs = study.variants()
+    progress(f"rrl: {len(vs)} variants x {seeds} seeds x {steps} steps ...")
+    frame = study.run_study(vs, seed_list, steps, runs, workers=workers, progress=False)
+    m = study.study_measures(vs, frame)
+    progress(f"other methods: {[x.name for x in methods.METHODS if x.available()]} ...")
+    mruns = methods.run_methods(methods.METHODS, EXPERIMENTS, seed_list, steps, runs / "methods")
+    mm = methods.method_measures(mruns)
+    m.to_csv(runs / "measures.csv", index=False)
+    mm.to_csv(runs / "method_measures.csv", index=False)
+    progress("figures and tables ...")
+    figures = _figures(m, mm, frame, vs, figs)
+    fig5 = {
+        p: claims.figure5_table(_run_dirs(frame, vs, "collision", p)) for p in study.PRESET_NAMES
+    }
+    text = _document(m, mm, fig5, figures, seeds, steps)
+    doc.write_text(text)
+    return doc
+
+
+def _run_dirs(frame: pd.DataFrame, vs: list[study.Variant], exp: str, preset: str) -> list[Path]:
+    key = next(
+        v.key
+        for v in vs
+        if v.group == "reproduction"
+        and v.experiment == exp
+        and v.preset == preset
+        and v.label == MAIN_VARIANT[exp]
+    )
+    return [Path(str(p)) for p in frame.loc[frame["variant"] == key, "path"]]
+
+
+def _figures(
+    m: pd.DataFrame, mm: pd.DataFrame, frame: pd.DataFrame, vs: list[study.Variant], figs: Path
+) -> dict[str, str]:
+    from . import plots
+
+    out: dict[str, str] = {}
+    for exp in EXPERIMENTS:
+        parts = []
+        for p in study.PRESET_NAMES:
+            for d in _run_dirs(frame, vs, exp, p):
+                metrics = pd.read_parquet(
+                    d / "metrics.parquet", columns=["step", "reward", "r_internal"]
+                )
+                parts.append(metrics.assign(variant=f"`{p}` preset", seed=d.name))
+        name = f"curves_{exp}.png"
+        plots.reinforcement_curves(pd.concat(parts), path=figs / name, title=f"{exp}: R and R'")
+        out[f"curves_{exp}"] = name
+        col = "final_hit" if exp == "collision" else "last100_reward"
+        study_plots.sensitivity(m, exp, col, figs / f"sensitivity_{exp}.png")
+        out[f"sensitivity_{exp}"] = f"sensitivity_{exp}.png"
+        table = pd.concat(
+            [_main_runs(m, exp, p).assign(method=f"rrl, {p}") for p in study.PRESET_NAMES] + [mm]
+        )
+        study_plots.methods(table, exp, figs / f"methods_{exp}.png")
+        out[f"methods_{exp}"] = f"methods_{exp}.png"
+    return out
+
+
+def _document(
+    m: pd.DataFrame,
+    mm: pd.DataFrame,
+    fig5: dict[str, pd.DataFrame],
+    figures: dict[str, str],
+    seeds: int,
+    steps: int,
+) -> str:
+    unavailable = [x.name for x in methods.METHODS if not x.available()]
+    machine = f"{platform.machine()}, Python {platform.python_version()}"
+    parts = [
+        "# rrl: results of the reproduction study (issue 5)",
+        f"Written by `rrl reproduce --full --seeds {seeds} --steps {steps}` ({machine}). "
+        f"Every number below comes from runs of seeds 0-{seeds - 1}, each {steps} control "
+        "steps of online learning in the paper's 6 m x 4 m `room` unless said otherwise. "
+        "Aggregates: the interquartile mean (IQM) over seeds with a 95% percentile "
+        "bootstrap interval (rliable's method); steps until an event: the median over "
+        "seeds, a seed that never gets there counted as infinitely late, and how many "
+        "seeds get there. Competence: a hit rate below 2% over a 100-step window. Final: "
+        "the last 200 steps. Wall time per step: median over runs, whole closed loop "
+        "(simulator, teacher, learner), on a shared 2-core machine.",
+        findings(m, mm),
+    ]
+    for exp in EXPERIMENTS:
+        parts += [
+            f"## Methods compared: {exp}",
+            _md(headline(m, mm, exp)),
+            f"![methods](figures/{figures[f'methods_{exp}']})",
+        ]
+    if unavailable:
+        parts.append(
+            f"Not run here: {', '.join(unavailable)} (needs `pip install 'rrl[sb3]'`, "
+            "torch). Their numbers, measured with `python benches/baselines.py`, are in "
+            "`benches/results/baselines.json`."
+        )
+    parts += [method_notes(), "## The paper's claims", _md(claims_table(m))]
+    parts += [
+        "## Learning curves (IQM [95% CI] over the 100 steps ending at each step)",
+        _md(curves_table(m)),
+    ]
+    for exp in EXPERIMENTS:
+        parts.append(f"![{exp}](figures/{figures[f'curves_{exp}']})")
+    for p in study.PRESET_NAMES:
+        parts += [f"## Policies 1, 2, 3A, 3B side by side (`{p}`)", _md(policies_table(m, p))]
+    for p in study.PRESET_NAMES:
+        parts += [
+            f"## Figure 5 across seeds (`{p}`, policy 3B)",
+            "Each seed's final network is shown each situation of the paper's Figure 5 "
+            "(15 noisy votes, no learning); the table counts the seeds whose choice is "
+            "the paper's action, or one of the same direction.",
+            _md(fig5[p]),
+        ]
+    parts += ["## Every shipped arena", _md(group_table(m, mm, "arena"))]
+    parts += ["## What makes it rapid: ablations", _md(group_table(m, mm, "ablation"))]
+    parts += ["## Sensitivity: learning parameters and geometry", _md(sensitivity_table(m))]
+    for exp in EXPERIMENTS:
+        parts.append(f"![sensitivity {exp}](figures/{figures[f'sensitivity_{exp}']})")
+    parts.append(
+        "## Commands\n\n```\nrrl reproduce --full --seeds 20 --steps 2000   # this file\n"
+        "python benches/baselines.py   # benches/results/baselines.json\n"
+        "python benches/ablations.py   # benches/results/ablations_controllers.json\n```"
+    )
+    return "\n\n".join(parts) + "\n"
+
+
+def dump_json(table: pd.DataFrame, path: Path) -> None:
+    """A table as JSON records (for tests and other tools)."""
+    path.write_text(json.dumps(table.to_dict(orient="records"), indent=1) + "\n")
