@@ -106,9 +106,10 @@ PRESETS: dict[str, Preset] = {
         "fast-predictor",
         {"mu": 0.05},
         "The paper's parameters with the TD predictor's learning rate mu (B.5) raised "
-        "from 0.01 to 0.05. With the paper's mu the predictor needs ~40 steps to learn a "
-        "state's value, so R' stays close to R (mu = 0 gives the same results) and a car "
-        "keeps repeating what it was rewarded for: corner traps under policy 3B and "
+        "from 0.01 to 0.05. With the paper's mu the predictor is slow (P reaches 90% of "
+        "its final level after a median 345 steps of collision avoidance, 113 with "
+        "mu = 0.05), so R' stays close to R and a car keeps repeating what it was "
+        "rewarded for: corner traps under policy 3B and "
         "wall-bound straight runs under the exploration policy. Measured over 40 seeds "
         "(docs/RESULTS.md, 'Where the paper's numbers are not reached'): collision "
         "avoidance at 1000 steps, runs with a final hit rate at most half a random "
