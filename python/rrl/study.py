@@ -21,6 +21,7 @@ from typing import Any
 import pandas as pd
 
 from . import _rrl, analysis
+from .config import PRESETS
 from .experiment import load_config
 from .sweep import Task, run_tasks
 
@@ -98,6 +99,8 @@ def variants() -> list[Variant]:
             for label, ov in ABLATIONS.items():
                 out.append(Variant("ablation", exp, preset, label, ov))
             for axis, values in SENSITIVITY.items():
+                if axis.removeprefix("network.") in PRESETS[preset].changes:
+                    continue  # the preset's own axis is the same runs as from `paper`
                 for v in values:
                     out.append(
                         Variant("sensitivity", exp, preset, f"{axis}={v}", _axis(axis, v), axis, v)
@@ -170,12 +173,14 @@ def study_measures(vs: Sequence[Variant], frame: pd.DataFrame) -> pd.DataFrame:
     """``analysis.measures`` of every run of ``frame`` (from :func:`run_study`), with
     the variant's fields and the wall time per step."""
     by_key = {v.key: v for v in vs}
+    bounds: dict[str, analysis.Bounds] = {}  # one arena per variant: read it once
     rows = []
     for r in frame.itertuples():
         v = by_key[str(r.variant)]
         path = Path(str(r.path))
         metrics = pd.read_parquet(path / "metrics.parquet")
-        bounds = _bounds(path) if v.experiment == "exploration" else None
+        if v.experiment == "exploration" and v.key not in bounds:
+            bounds[v.key] = _bounds(path)
         row = {
             "group": v.group,
             "experiment": v.experiment,
@@ -186,7 +191,7 @@ def study_measures(vs: Sequence[Variant], frame: pd.DataFrame) -> pd.DataFrame:
             "seed": int(str(r.seed)),
             "us_per_step": 1e6 * float(str(r.wall_time)) / len(metrics),
         }
-        rows.append({**row, **analysis.measures(metrics, bounds)})
+        rows.append({**row, **analysis.measures(metrics, bounds.get(v.key))})
     return pd.DataFrame(rows)
 
 
