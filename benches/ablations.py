@@ -73,17 +73,6 @@ REFERENCES: dict[str, Controller] = {
 }
 
 
-def lasting_competence(metrics: pd.DataFrame, rate: float = 0.02, window: int = 100) -> int | None:
-    """First step from which the hit rate over the preceding ``window`` steps stays below
-    ``rate`` to the end of the run; ``None`` if the last window is not below it. A
-    stricter reading of competence than ``steps_to_competence``, which a random policy
-    meets by chance (see ``random_policy`` in the results)."""
-    hits = metrics["hit"].astype(float).rolling(window).mean().to_numpy()
-    bad = np.flatnonzero(~(hits < rate))  # NaN (the first window - 1 steps) counts as bad
-    last = int(bad[-1]) + 1 if len(bad) else 0
-    return int(metrics["step"].iloc[last]) if last < len(metrics) else None
-
-
 def median_never_last(values: list[int | None]) -> float | None:
     """Median over every seed, ``None`` (never) counting as later than any step; ``None``
     when that median is "never"."""
@@ -102,7 +91,7 @@ def measure(controller: Controller) -> dict[str, Any]:
             {
                 "seed": seed,
                 "steps_to_competence": analysis.steps_to_competence(m),
-                "steps_to_lasting_competence": lasting_competence(m),
+                "steps_to_lasting_competence": analysis.lasting_competence(m),
                 "final_hit_rate": float(tail["hit"].mean()),
                 "final_reward": float(tail["reward"].mean()),
                 "us_per_step": wall / len(m) * 1e6,

@@ -81,3 +81,16 @@ def test_iqm_and_bootstrap() -> None:
     assert analysis.iqm(v) == pytest.approx(np.mean([2.0, 3.0, 4.0, 5.0]))
     lo, hi = analysis.bootstrap_ci(np.arange(20.0), reps=500)
     assert lo < analysis.iqm(np.arange(20.0)) < hi
+
+
+def test_lasting_competence_needs_the_hit_rate_to_stay_low_to_the_end() -> None:
+    hit = np.zeros(600, bool)
+    hit[:100:4] = True  # early hits: below 2% (one hit) from the window 93-192 on
+    hit[[350, 352]] = True  # two late hits: 2% until the window 351-450
+    m = frame(hit=hit)
+    assert analysis.steps_to_competence(m) == 192
+    assert analysis.lasting_competence(m) == 450
+    hit[590] = True  # the last window holds a hit, but 1% < 2%
+    assert analysis.lasting_competence(frame(hit=hit)) == 450
+    hit[595:] = True  # 6% at the end: never lastingly competent
+    assert analysis.lasting_competence(frame(hit=hit)) is None

@@ -35,6 +35,18 @@ def steps_to_competence(metrics: pd.DataFrame, rate: float = 0.02, window: int =
     return int(metrics["step"].iloc[ok[0]]) if len(ok) else None
 
 
+def lasting_competence(metrics: pd.DataFrame, rate: float = 0.02, window: int = 100) -> int | None:
+    """First step from which the hit rate over the preceding ``window`` steps stays below
+    ``rate`` to the end of the run; ``None`` if the last window is not below it. A
+    stricter reading of competence than ``steps_to_competence``, which a random policy
+    meets by chance: a uniformly random policy in ``room`` gets there on 20 of 20
+    seeds, median 286 steps (``python benches/ablations.py``)."""
+    hits = metrics["hit"].astype(float).rolling(window).mean().to_numpy()
+    bad = np.flatnonzero(~(hits < rate))  # NaN (the first window - 1 steps) counts as bad
+    last = int(bad[-1]) + 1 if len(bad) else 0
+    return int(metrics["step"].iloc[last]) if last < len(metrics) else None
+
+
 def departure_step(metrics: pd.DataFrame, gap: float = 0.1, window: int = 50) -> int | None:
     """First step at which the running mean of the internal reinforcement R' falls
     ``gap`` below that of the actual R and stays below for ``window`` steps (the
@@ -166,6 +178,7 @@ def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, f
     has_r = "r_internal" in metrics
     out = {
         "competence": step_or_nan(steps_to_competence(metrics)),
+        "lasting": step_or_nan(lasting_competence(metrics)),
         "departure": step_or_nan(departure_step(metrics)) if has_r else nan,
         "level_off": step_or_nan(level_off_step(metrics)),
         "nonnegative": step_or_nan(first_nonnegative_step(metrics)),

@@ -36,6 +36,7 @@ def _summary(d: pd.DataFrame, name: str) -> dict[str, str]:
     return {
         "method": name,
         "steps to competence": fmt_steps(d["competence"]),
+        "lasting competence": fmt_steps(d["lasting"]),
         "final hit rate": fmt_iqm(d["final_hit"], pct=True)
         + f"; mean {100 * d['final_hit'].mean():.1f}%",
         "final reward": fmt_iqm(d["final_reward"]),
