@@ -17,7 +17,7 @@ def test_every_variant_has_a_unique_folder_and_a_valid_config(tmp_path: Path) ->
     vs = study.variants()
     assert len({v.key for v in vs}) == len(vs)
     tasks = study.study_tasks(vs, [0], 50, tmp_path)  # resolves and validates each config
-    assert len(tasks) == len(vs)
+    assert len(tasks) == sum(len(v.seeds or [0]) for v in vs)
     by_key = {t.variant: t.config for t in tasks}
     fast = next(v for v in vs if v.preset == "fast-predictor" and v.group == "reproduction")
     assert by_key[fast.key]["network"]["mu"] == 0.05

@@ -126,6 +126,20 @@ def group_table(m: pd.DataFrame, mm: pd.DataFrame, group: str) -> pd.DataFrame:
     return out.rename(columns={"method": "variant"})
 
 
+def tuned_claims(m: pd.DataFrame) -> pd.DataFrame:
+    """Experiment 2's claims on the tuned setting's runs (held-out seeds)."""
+    d = m[(m["group"] == "tuned") & (m["experiment"] == "exploration")]
+    rows = []
+    for c in claims.CLAIMS:
+        if c.experiment == "2":
+            ours, ok = c.measure(d, d)
+            verdict = "matched" if ok else "**not matched**"
+            rows.append(
+                {"claim": c.claim, "paper": c.paper, "rule": c.rule, "ours": ours, "": verdict}
+            )
+    return pd.DataFrame(rows)
+
+
 def sensitivity_table(m: pd.DataFrame) -> pd.DataFrame:
     """Per sensitivity setting: does it reach the paper's results? Experiment 1: at least
     90% of seeds reach competence, median by step 600; experiment 2: IQM reward over the
@@ -280,6 +294,15 @@ def _document(
     parts += ["## Sensitivity: learning parameters and geometry", _md(sensitivity_table(m))]
     for exp in EXPERIMENTS:
         parts.append(f"![sensitivity {exp}](figures/{figures[f'sensitivity_{exp}']})")
+    parts += [
+        "## Tuned: a setting that reaches the paper's exploration result",
+        f"`experiments/exploration-tuned.toml`: {study.TUNED_LABEL}. The geometry was "
+        "picked from a handful of combinations of the sweep's best single settings, "
+        "judged on seeds 0-19; the numbers below are from the held-out seeds "
+        f"{study.HELD_OUT[0]}-{study.HELD_OUT[-1]}.",
+        _md(group_table(m, mm, "tuned")),
+        _md(tuned_claims(m)),
+    ]
     parts.append(
         "## Commands\n\n```\nrrl reproduce --full --seeds 20 --steps 2000   # this file\n"
         "python benches/baselines.py   # benches/results/baselines.json\n"

@@ -60,13 +60,21 @@ tau' together; ``car.d_max`` is the sonar range and the coding's span together;
 
 ARENAS = ("room", "lab", "corridor", "clutter")
 
+TUNED_CAR: dict[str, Any] = {"car.steering_deg": 35.0, "car.sonar_cone_deg": 60.0}
+"""The geometry of ``experiments/exploration-tuned.toml``: a tighter turning circle
+(0.43 m in radius instead of 0.64 m) and wider sonar cones. Chosen from a handful of
+combinations of the sweep's best single settings on seeds 0-19, so it is reported on
+the held-out seeds :data:`HELD_OUT`."""
+TUNED_LABEL = "fast-predictor, steering 35 deg, sonar cone 60 deg"
+HELD_OUT = tuple(range(20, 60))
+
 
 @dataclass(frozen=True)
 class Variant:
     """One setting of the study, run over every seed."""
 
     group: str
-    """``reproduction``, ``ablation``, ``sensitivity`` or ``arena``."""
+    """``reproduction``, ``ablation``, ``sensitivity``, ``arena`` or ``tuned``."""
     experiment: str
     """A shipped experiment (``collision`` or ``exploration``)."""
     preset: str
@@ -75,6 +83,8 @@ class Variant:
     axis: str = ""
     """The sensitivity axis (``network.mu``), else empty."""
     value: float = float("nan")
+    seeds: tuple[int, ...] | None = None
+    """Seeds of its own (held-out seeds for a setting chosen on the study's), else the study's."""
 
     @property
     def key(self) -> str:
@@ -107,6 +117,8 @@ def variants() -> list[Variant]:
                     )
             for arena in ARENAS:
                 out.append(Variant("arena", exp, preset, arena, {"arena.name": arena}))
+    for exp in ("collision", "exploration"):
+        out.append(Variant("tuned", exp, "fast-predictor", TUNED_LABEL, TUNED_CAR, seeds=HELD_OUT))
     return out
 
 
@@ -152,7 +164,7 @@ def study_tasks(vs: Sequence[Variant], seeds: Sequence[int], steps: int, out: Pa
     tasks = []
     for v in vs:
         config = _resolve(v, steps, out)
-        for s in seeds:
+        for s in v.seeds or seeds:
             tasks.append(Task(config, s, v.key, str(out / v.key / f"seed-{s}")))
     return tasks
 
