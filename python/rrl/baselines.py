@@ -1,13 +1,19 @@
 """Baselines on the same world and teacher: what a user would try instead of rrl.
 
-``q_learning`` is tabular Q-learning (Watkins) on discretised sensor readings, learning
-online and continuously like rrl (no episodes), with epsilon-greedy exploration. It
-drives the same ``rrl.World`` and ``rrl.Teacher`` and returns metrics with the columns
-of an ``rrl.run`` (``step, reward, action, hit, bumper_front, bumper_rear, x, y``), so
-``rrl.analysis`` and ``rrl.plots`` read both alike.
+Both learn online and continuously like rrl (no episodes), with epsilon-greedy
+exploration, drive the same ``rrl.World`` (seeded with ``runs.world_seed(seed)``) and
+``rrl.Teacher``, and return metrics with the columns of an ``rrl.run`` (``COLUMNS``:
+``step, reward, action, hit, bumper_front, bumper_rear, x, y, heading``), so
+``rrl.analysis`` and ``rrl.plots`` read them alike. ``rrl.baselines_sb3`` adds
+Stable-Baselines3's DQN and PPO (an optional extra: torch).
 
-The state is the two bumpers and each sonar's range in ``bins`` intervals (edges in
-metres), for ``2 * 2 * len(bins)+1 ** 5`` states (972 with the default edges).
+``q_learning`` is tabular Q-learning (Watkins) on discretised sensor readings: the two
+bumpers and each sonar's range in ``bins`` intervals (edges in metres), for
+``2 * 2 * (len(bins) + 1) ** 5`` states (972 with the default edges).
+
+``sarsa_lambda`` is SARSA(lambda) with a linear action-value function on a tile coding
+of the five sonar ranges (``rrl.tile_coding``) plus the two bumpers as binary features,
+with replacing eligibility traces.
 """
 
 from __future__ import annotations
@@ -16,10 +22,28 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 
 from . import _rrl
 from .runs import world_seed
+from .tile_coding import TileCoder, TileCoding
+
+COLUMNS = ("step", "reward", "action", "hit", "bumper_front", "bumper_rear", "x", "y", "heading")
+"""The metrics every baseline returns, one row per control step."""
+
+Row = tuple[int, float, int, bool, bool, bool, float, float, float]
+
+
+def _row(t: int, r: float, a: int, out: _rrl.StepOutcome) -> Row:
+    x, y, heading = out.pose
+    return (t, r, a, out.hit, out.bumper_front, out.bumper_rear, x, y, heading)
+
+
+def _epsilon(t: int, final: float, decay_steps: int) -> float:
+    """Epsilon at step ``t``: linear from 1 to ``final`` over ``decay_steps``, then flat."""
+    frac = min(1.0, t / max(1, decay_steps))
+    return 1.0 + (final - 1.0) * frac
 
 
 @dataclass(frozen=True)
@@ -64,15 +88,104 @@ def q_learning(
     s = _state(world.reading, cfg.bins)
     rows = []
     for t in range(steps):
-        frac = min(1.0, t / max(1, cfg.epsilon_decay_steps))
-        eps = 1.0 + (cfg.epsilon - 1.0) * frac
+        eps = _epsilon(t, cfg.epsilon, cfg.epsilon_decay_steps)
         a = int(rng.integers(6)) if rng.random() < eps else int(np.argmax(q[s]))
         out = world.step(a)
         r = judge.reinforcement(a, out.reading)
         s2 = _state(out.reading, cfg.bins)
         q[s, a] += cfg.alpha * (r + cfg.gamma * q[s2].max() - q[s, a])  # Watkins
-        x, y, heading = out.pose
-        rows.append((t, r, a, out.hit, out.bumper_front, out.bumper_rear, x, y, heading))
+        rows.append(_row(t, r, a, out))
         s = s2
-    cols = ["step", "reward", "action", "hit", "bumper_front", "bumper_rear", "x", "y", "heading"]
-    return pd.DataFrame(rows, columns=cols)
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+@dataclass(frozen=True)
+class SarsaLambdaConfig:
+    """Settings of SARSA(lambda) on tile-coded sonars, tuned for about 2000 steps.
+
+    Chosen from a small grid (alpha 0.2/0.5/1, lambda 0/0.5/0.8, epsilon 0.02/0.05,
+    decay 200/500 steps; then max_range, groups and tiles) on seeds 100-109, apart from
+    the seeds results are reported on; most settings were within noise of each other."""
+
+    alpha: float = 0.5
+    """Step size, shared out over the active features (divided by their number)."""
+    gamma: float = 0.85
+    """Discount (the same as rrl's lambda_ and ``QLearningConfig.gamma``)."""
+    lambda_: float = 0.8
+    """Trace decay: how far back along the path a TD error is credited."""
+    epsilon: float = 0.02
+    """Probability of a random action once the decay is over."""
+    epsilon_decay_steps: int = 500
+    """Steps over which epsilon falls linearly from 1 to ``epsilon``."""
+    max_range: float = 1.5
+    """Ranges (m) are clipped to ``[0, max_range]`` before coding: the car moves
+    0.3 m a step, so what lies further away does not decide the next few moves."""
+    tiles: int = 4
+    """Intervals per sonar in each grid."""
+    tilings: int = 8
+    """Displaced grids per group of sonars."""
+    groups: tuple[tuple[int, ...], ...] = ((0,), (1,), (2,), (3,), (4,), (0, 1, 2))
+    """Groups of sonars (0 left, 1 forward, 2 right, 3 up, 4 rear) each tiled jointly:
+    every sonar alone, for fast generalisation, and the three front-facing ones
+    together, for the turn that clears an obstacle on one side."""
+
+
+def sonar_tile_coding(cfg: SarsaLambdaConfig) -> TileCoding:
+    """The tile coding of the five sonar ranges that ``sarsa_lambda`` learns on."""
+    coders = []
+    for dims in cfg.groups:
+        d = len(dims)
+        coder = TileCoder((0.0,) * d, (cfg.max_range,) * d, tiles=cfg.tiles, tilings=cfg.tilings)
+        coders.append((tuple(dims), coder))
+    return TileCoding(tuple(coders))
+
+
+def sarsa_lambda(
+    arena: str = "room",
+    teacher: str = "policy3b",
+    steps: int = 2000,
+    seed: int = 0,
+    config: SarsaLambdaConfig | None = None,
+) -> pd.DataFrame:
+    """Run SARSA(lambda) online for ``steps`` control steps; per-step metrics.
+
+    Q(s, a) is ``w[a] . phi(s)``, with ``phi`` the binary tile features of the ranges
+    and one feature per pressed bumper. Traces are replacing (Singh & Sutton 1996): the
+    taken action's trace on each active feature is set to 1, not incremented, so a
+    car that dithers in one spot does not pile up credit there."""
+    cfg = config or SarsaLambdaConfig()
+    world = _rrl.World(arena, seed=world_seed(seed))
+    judge = _rrl.Teacher.load(teacher)
+    rng = np.random.default_rng(seed)
+    coding = sonar_tile_coding(cfg)
+    n = coding.n_features + 2  # the tiles, then bumper_front and bumper_rear
+    step_size = cfg.alpha / (coding.n_active + 2)  # at most that many are active
+    w = np.zeros((6, n))
+    e = np.zeros((6, n))
+
+    def features(reading: _rrl.Reading) -> npt.NDArray[np.intp]:
+        bumpers = [i for i, b in enumerate((reading.bumper_front, reading.bumper_rear)) if b]
+        return np.concatenate(
+            [coding.active(reading.sonar), coding.n_features + np.array(bumpers, dtype=np.intp)]
+        )
+
+    def choose(phi: npt.NDArray[np.intp], t: int) -> int:
+        if rng.random() < _epsilon(t, cfg.epsilon, cfg.epsilon_decay_steps):
+            return int(rng.integers(6))
+        return int(np.argmax(w[:, phi].sum(axis=1)))
+
+    phi = features(world.reading)
+    a = choose(phi, 0)
+    rows = []
+    for t in range(steps):
+        out = world.step(a)
+        r = judge.reinforcement(a, out.reading)
+        phi2 = features(out.reading)
+        a2 = choose(phi2, t + 1)
+        delta = r + cfg.gamma * w[a2, phi2].sum() - w[a, phi].sum()
+        e *= cfg.gamma * cfg.lambda_
+        e[a, phi] = 1.0  # replacing traces
+        w += step_size * delta * e
+        rows.append(_row(t, r, a, out))
+        phi, a = phi2, a2
+    return pd.DataFrame(rows, columns=list(COLUMNS))
