@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pandas as pd
 import pytest
 
 import rrl
-from rrl import analysis, baselines
+from rrl import analysis, baselines, baselines_sb3
+from rrl.runs import world_seed
 from rrl.tile_coding import TileCoder, TileCoding
 
 
@@ -103,3 +106,31 @@ def test_tile_coding_offsets_each_coder() -> None:
 def test_tile_coder_rejects_bad_settings(kwargs: dict[str, object]) -> None:
     with pytest.raises(rrl.InvalidConfig):
         TileCoder(**kwargs)  # type: ignore[arg-type]
+
+
+def test_sb3_recorder_seeds_the_world_as_the_other_baselines_do() -> None:
+    car = rrl.CarEnv("room", max_episode_steps=None)
+    env = baselines_sb3.StepRecorder(car, world_seed(7))
+    env.reset(seed=123)  # SB3 passes its own seed: the first reset ignores it
+    assert car.world.pose == rrl.World("room", seed=world_seed(7)).pose
+    env.step(np.int64(1))
+    check_contract(pd.DataFrame(env.rows, columns=list(baselines.COLUMNS)), 1)
+    assert env.rows[0][2] == 1 and env.rows[0][6:] == pytest.approx(car.world.pose)
+
+
+def test_sb3_baselines_name_the_extra_when_it_is_missing(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)
+    with pytest.raises(ImportError, match=r"rrl\[sb3\]"):
+        baselines_sb3.dqn(steps=10)
+
+
+@pytest.mark.parametrize("method", ["dqn", "ppo"])
+def test_sb3_baselines_metrics_and_determinism(method: str) -> None:
+    pytest.importorskip("stable_baselines3")
+    run = getattr(baselines_sb3, method)
+    a = run(steps=150, seed=2)  # DQN updates from step 100; PPO after each 64 steps
+    b = run(steps=150, seed=2)
+    check_contract(a, 150)
+    assert a.equals(b)
