@@ -7,7 +7,8 @@ the floor: what the competence measure gives by chance (settings tuned on seeds
 100-109 for SARSA(lambda), 100-104 for DQN and PPO). For each run: steps to
 competence (``rrl.analysis.steps_to_competence``: the first step where the hit rate
 over the previous 100 steps is below 2%; None if never), the final hit rate and
-reward (means over the last 200 steps), and the wall and CPU time per environment
+reward (means over the last 200 steps), the hit rate over the whole run (the online
+cost of learning: every hit while it learns counts), and the wall and CPU time per environment
 step (training included; wall time depends on what else the machine runs). Run
 from the repository root, after ``pip install '.[sb3]'``::
 
@@ -74,7 +75,7 @@ METHODS: dict[str, Method] = {
 
 def measure(name: str, steps: int, seeds: tuple[int, ...]) -> dict[str, Any]:
     run, config, _ = METHODS[name]
-    stc, hit, reward, us, cpu_us = [], [], [], [], []
+    stc, hit, reward, online, us, cpu_us = [], [], [], [], [], []
     for seed in seeds:
         t0, c0 = time.perf_counter(), time.process_time()
         m = run(arena=ARENA, teacher=TEACHER, steps=steps, seed=seed, config=config)
@@ -84,6 +85,7 @@ def measure(name: str, steps: int, seeds: tuple[int, ...]) -> dict[str, Any]:
         stc.append(analysis.steps_to_competence(m))
         hit.append(float(m["hit"].tail(200).mean()))
         reward.append(float(m["reward"].tail(200).mean()))
+        online.append(float(m["hit"].mean()))
         print(f"{name} {steps} seed {seed}: competence {stc[-1]}, final hit {hit[-1]:.3f}")
     reached = [s for s in stc if s is not None]
     return {
@@ -94,6 +96,7 @@ def measure(name: str, steps: int, seeds: tuple[int, ...]) -> dict[str, Any]:
         "steps_to_competence": stc,
         "final_hit_rate": hit,
         "final_reward": reward,
+        "hit_rate": online,
         "us_per_step": us,
         "cpu_us_per_step": cpu_us,
         "summary": {
@@ -102,6 +105,7 @@ def measure(name: str, steps: int, seeds: tuple[int, ...]) -> dict[str, Any]:
             "final_hit_rate_mean": float(np.mean(hit)),
             "final_hit_rate_median": float(np.median(hit)),
             "final_reward_mean": float(np.mean(reward)),
+            "hit_rate_mean": float(np.mean(online)),
             "us_per_step_mean": float(np.mean(us)),
             "cpu_us_per_step_mean": float(np.mean(cpu_us)),
         },
@@ -121,8 +125,9 @@ def versions() -> dict[str, str]:
 def table(results: list[dict[str, Any]]) -> str:
     lines = [
         "| method | steps | seeds | steps to competence (median, reached) "
-        "| final hit rate mean / median | final reward | us per step (wall, CPU) |",
-        "|---|---|---|---|---|---|---|",
+        "| final hit rate mean / median | final reward | hit rate, whole run "
+        "| us per step (wall, CPU) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
         s = r["summary"]
@@ -131,7 +136,7 @@ def table(results: list[dict[str, Any]]) -> str:
             f"| {r['method']} | {r['steps']} | {len(r['seeds'])} "
             f"| {'never' if med is None else f'{med:g}'} ({s['reached_competence']}) "
             f"| {s['final_hit_rate_mean']:.1%} / {s['final_hit_rate_median']:.1%} "
-            f"| {s['final_reward_mean']:.3f} "
+            f"| {s['final_reward_mean']:.3f} | {s['hit_rate_mean']:.1%} "
             f"| {s['us_per_step_mean']:.0f}, {s['cpu_us_per_step_mean']:.0f} |"
         )
     return "\n".join(lines)
@@ -163,6 +168,7 @@ def main() -> None:
         "teacher": TEACHER,
         "competence": "hit rate over the previous 100 steps < 2%",
         "final": "means over the last 200 steps",
+        "hit_rate": "mean hit over the whole run",
         "tuning_seeds": "100-109 (SARSA(lambda)), 100-104 (DQN, PPO); reported seeds are apart",
         "results": ordered,
         "machine": platform.platform(),

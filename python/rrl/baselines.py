@@ -108,7 +108,8 @@ class SarsaLambdaConfig:
     the seeds results are reported on; most settings were within noise of each other."""
 
     alpha: float = 0.5
-    """Step size, shared out over the active features (divided by their number)."""
+    """Step size, shared out over the active features: divided by the most that can be
+    active (one tile per grid, and the two bumpers)."""
     gamma: float = 0.85
     """Discount (the same as rrl's lambda_ and ``QLearningConfig.gamma``)."""
     lambda_: float = 0.8
