@@ -35,7 +35,6 @@ import pandas as pd
 
 import rrl
 from rrl import ablations, analysis, baselines
-from rrl.runs import world_seed
 
 STEPS = 2000
 SEEDS = range(20)
@@ -47,16 +46,7 @@ def rrl_metrics(seed: int) -> pd.DataFrame:
 
 
 def random_policy(seed: int) -> pd.DataFrame:
-    """Uniformly random actions on the same world and teacher: no learning at all."""
-    world = rrl.World("room", seed=world_seed(seed))
-    judge = rrl.Teacher.load("policy3b")
-    rng = np.random.default_rng(seed)
-    rows = []
-    for t in range(STEPS):
-        a = int(rng.integers(rrl.N_ACTIONS))
-        out = world.step(a)
-        rows.append((t, judge.reinforcement(a, out.reading), a, out.hit))
-    return pd.DataFrame(rows, columns=["step", "reward", "action", "hit"])
+    return baselines.random_policy(steps=STEPS, seed=seed)
 
 
 CONTROLLERS: dict[str, Controller] = {

@@ -36,36 +36,16 @@ import numpy as np
 import pandas as pd
 
 import rrl
-from rrl import _rrl, analysis, baselines, baselines_sb3
-from rrl.runs import world_seed
+from rrl import analysis, baselines, baselines_sb3
 
 ARENA, TEACHER = "room", "policy3b"
 SHORT, LONG = (2000, tuple(range(10))), (20_000, tuple(range(5)))
 PATH = Path(__file__).parent / "results" / "baselines.json"
 
 
-def random_policy(
-    arena: str = ARENA,
-    teacher: str = TEACHER,
-    steps: int = 2000,
-    seed: int = 0,
-    config: None = None,
-) -> pd.DataFrame:
-    """Uniformly random actions in the baselines' world: the floor."""
-    world = _rrl.World(arena, seed=world_seed(seed))
-    judge = _rrl.Teacher.load(teacher)
-    rows = []
-    for t, a in enumerate(np.random.default_rng(seed).integers(6, size=steps)):
-        out = world.step(int(a))
-        x, y, heading = out.pose
-        r = judge.reinforcement(int(a), out.reading)
-        rows.append((t, r, int(a), out.hit, out.bumper_front, out.bumper_rear, x, y, heading))
-    return pd.DataFrame(rows, columns=list(baselines.COLUMNS))
-
-
 Method = tuple[Callable[..., pd.DataFrame], Any, bool]  # run, config, needs SB3
 METHODS: dict[str, Method] = {
-    "random": (random_policy, None, False),
+    "random": (baselines.random_policy, None, False),
     "q_learning": (baselines.q_learning, baselines.QLearningConfig(), False),
     "sarsa_lambda": (baselines.sarsa_lambda, baselines.SarsaLambdaConfig(), False),
     "dqn": (baselines_sb3.dqn, baselines_sb3.DQNConfig(), True),

@@ -190,6 +190,9 @@ def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, f
         "bump_and_back_up": bump_and_back_up_rate(metrics),
         "dominant_share": dominant_action(metrics)[1],
     }
+    if has_r:  # the first 200 steps: how far R' is from R while the predictor learns
+        out["r_internal@200"] = window_mean(metrics, "r_internal", 200, 200)
+        out["reward@200"] = window_mean(metrics, "reward", 200, 200)
     for t in CHECKPOINTS:
         out[f"reward@{t}"] = window_mean(metrics, "reward", t)
         out[f"hit@{t}"] = window_mean(metrics, "hit", t)

@@ -40,6 +40,24 @@ def _row(t: int, r: float, a: int, out: _rrl.StepOutcome) -> Row:
     return (t, r, a, out.hit, out.bumper_front, out.bumper_rear, x, y, heading)
 
 
+def random_policy(
+    arena: str = "room",
+    teacher: str = "policy3b",
+    steps: int = 2000,
+    seed: int = 0,
+    config: None = None,
+) -> pd.DataFrame:
+    """Uniformly random actions on the same world and teacher: the floor every learner
+    must beat (it meets ``analysis.steps_to_competence`` by chance in ``room``)."""
+    world = _rrl.World(arena, seed=world_seed(seed))
+    judge = _rrl.Teacher.load(teacher)
+    rows = []
+    for t, a in enumerate(np.random.default_rng(seed).integers(_rrl.N_ACTIONS, size=steps)):
+        out = world.step(int(a))
+        rows.append(_row(t, judge.reinforcement(int(a), out.reading), int(a), out))
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
 def _epsilon(t: int, final: float, decay_steps: int) -> float:
     """Epsilon at step ``t``: linear from 1 to ``final`` over ``decay_steps``, then flat."""
     frac = min(1.0, t / max(1, decay_steps))

@@ -41,7 +41,8 @@ class Method:
     module: str
     function: str
     kind: str
-    """``baseline`` (what a user would pick instead) or ``ablation`` (rrl's rule changed)."""
+    """``baseline`` (what a user would pick instead), ``ablation`` (rrl's rule changed) or
+    ``reference`` (no learning)."""
     needs: str | None = None
     """A module that must be importable (the deep baselines need stable_baselines3)."""
 
@@ -58,6 +59,7 @@ class Method:
 
 
 METHODS = (
+    Method("random policy", "rrl.baselines", "random_policy", "reference"),
     Method("localist code (rrl's rule)", "rrl.ablations", "localist", "ablation"),
     Method("distributed (backprop actor-critic)", "rrl.ablations", "backprop", "ablation"),
     Method("Q-learning (tabular)", "rrl.baselines", "q_learning", "baseline"),

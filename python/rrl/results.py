@@ -54,6 +54,10 @@ def headline(m: pd.DataFrame, mm: pd.DataFrame, experiment: str) -> pd.DataFrame
     rows = [
         _summary(_main_runs(m, experiment, p), f"rrl, `{p}` preset") for p in study.PRESET_NAMES
     ]
+    tuned = m[(m["group"] == "tuned") & (m["experiment"] == experiment)]
+    if len(tuned):
+        seeds = f"seeds {tuned['seed'].min()}-{tuned['seed'].max()}"
+        rows.append(_summary(tuned, f"rrl, exploration-tuned geometry ({seeds}, held out)"))
     d = mm[mm["experiment"] == experiment]
     rows += [_summary(d[d["method"] == name], name) for name in dict.fromkeys(d["method"])]
     return pd.DataFrame(rows)
