@@ -122,7 +122,7 @@ def test_sb3_baselines_name_the_extra_when_it_is_missing(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     monkeypatch.setitem(sys.modules, "stable_baselines3", None)
-    with pytest.raises(ImportError, match=r"rrl\[sb3\]"):
+    with pytest.raises(rrl.MissingDependency, match=r"rrl\[sb3\]"):
         baselines_sb3.dqn(steps=10)
 
 

@@ -1,8 +1,8 @@
 """Deep-RL baselines: Stable-Baselines3's DQN and PPO on ``rrl.CarEnv``.
 
 An optional extra (``pip install 'rrl[sb3]'``: torch is a large install), imported
-lazily: this module imports without it, and ``dqn``/``ppo`` raise ``ImportError``
-naming the extra when it is missing.
+lazily: this module imports without it, and ``dqn``/``ppo`` raise
+``rrl.MissingDependency`` (an ``ImportError``) naming the extra when it is missing.
 
 Like ``rrl.baselines``, each learns online on one car that never stops (no episodes:
 the env is made with ``max_episode_steps=None``), in the world seeded with
@@ -29,6 +29,7 @@ import pandas as pd
 
 from .baselines import COLUMNS, Row
 from .env import CarEnv, Obs
+from .errors import MissingDependency
 from .runs import world_seed
 
 __all__ = ["DQNConfig", "PPOConfig", "dqn", "ppo"]
@@ -133,7 +134,7 @@ def _import_sb3() -> Any:
         import stable_baselines3
         import torch
     except ImportError as exc:
-        raise ImportError(
+        raise MissingDependency(
             f"the deep-RL baselines need stable-baselines3 and torch: {INSTALL_HINT} ({exc})"
         ) from exc
     return stable_baselines3, torch

@@ -13,6 +13,7 @@ __all__ = [
     "InvalidConfig",
     "InvalidInput",
     "InvalidState",
+    "MissingDependency",
     "NumericalError",
     "RrlError",
     "ShapeMismatch",
@@ -64,3 +65,8 @@ class BlockedPose(RrlError, ValueError):
 
 class FileError(RrlError, OSError):
     """Reading a file (an arena, a teacher's rules) failed; the message names the path."""
+
+
+class MissingDependency(RrlError, ImportError):
+    """An optional package a feature needs is not installed (Ray for ``--backend ray``,
+    stable-baselines3 and torch for the deep baselines); the message says what to install."""

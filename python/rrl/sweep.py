@@ -24,7 +24,7 @@ from typing import Any
 
 import pandas as pd
 
-from .errors import InvalidConfig
+from .errors import InvalidConfig, MissingDependency
 from .experiment import ExperimentConfig, apply_overrides, load_config, parse_value
 from .runs import run
 
@@ -121,7 +121,7 @@ def _ray(todo: list[Task], address: str | None) -> Iterator[dict[str, Any]]:
     try:
         import ray
     except ImportError:
-        raise InvalidConfig("backend `ray` needs Ray: pip install 'ray[default]'") from None
+        raise MissingDependency("backend `ray` needs Ray: pip install 'ray[default]'") from None
     if not ray.is_initialized():
         ray.init(address=address, include_dashboard=False, log_to_driver=False)
     remote = ray.remote(_execute)
