@@ -3,7 +3,7 @@
 /// `x^scale` for `x` in (0, 1). Integer exponents 1..=4 (the paper's is 4) are computed
 /// by repeated multiplication, which is deterministic, within 2 ulp of the exact power and
 /// about ten times faster than `powf`; any other exponent goes through `libm::powf`.
-#[inline]
+#[inline(always)]
 pub(crate) fn power(x: f32, scale: f32) -> f32 {
     match scale {
         1.0 => x,
@@ -23,22 +23,53 @@ pub(crate) fn power(x: f32, scale: f32) -> f32 {
 /// `max_z` is only read here; [`raise_threshold`] stores the new maxima once the step
 /// is known to succeed. When `θ_j ≤ 0` every positive `Z_j` is at or above the
 /// threshold, so the power branch only ever sees `0 < Z_j/θ_j < 1`.
-#[inline]
+///
+/// For the integer exponents of [`power`] the three branches are computed for every
+/// unit and one is selected (the loop vectorises; the unused values are discarded, so
+/// the result is the branch's); other exponents call `powf` only where it is needed.
+#[inline(always)]
 pub(crate) fn activate(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, scale: f32) {
+    match scale {
+        1.0 => select(z, max_z, f, offset, |x| x),
+        2.0 => select(z, max_z, f, offset, |x| x * x),
+        3.0 => select(z, max_z, f, offset, |x| x * x * x),
+        4.0 => select(z, max_z, f, offset, |x| {
+            let x2 = x * x;
+            x2 * x2
+        }),
+        _ => {
+            for ((&zj, &mz), fj) in z.iter().zip(max_z).zip(f.iter_mut()) {
+                let theta = mz.max(zj) - offset; // A.2
+                *fj = if zj <= 0.0 {
+                    0.0
+                } else if zj >= theta {
+                    zj
+                } else {
+                    theta * power(zj / theta, scale) // A.1
+                };
+            }
+        }
+    }
+}
+
+/// [`activate`] with a cheap power: all branches computed, one selected.
+#[inline(always)]
+fn select(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, pow: impl Fn(f32) -> f32) {
     for ((&zj, &mz), fj) in z.iter().zip(max_z).zip(f.iter_mut()) {
         let theta = mz.max(zj) - offset; // A.2
+        let below = theta * pow(zj / theta); // A.1
         *fj = if zj <= 0.0 {
             0.0
         } else if zj >= theta {
             zj
         } else {
-            theta * power(zj / theta, scale) // A.1
+            below
         };
     }
 }
 
 /// A.2's running maximum: `max_z_j ← max(max_z_j, Z_j)`.
-#[inline]
+#[inline(always)]
 pub(crate) fn raise_threshold(max_z: &mut [f32], z: &[f32]) {
     for (mz, &zj) in max_z.iter_mut().zip(z) {
         *mz = mz.max(zj);

@@ -20,7 +20,7 @@ pub(crate) fn flush(x: f32) -> f32 {
 
 /// Eq. 14: `e_ij ← κ·e_ij + (1-κ)·I_i·G_j·W_ij` (with the updated W).
 /// Evaluated as `κ·e + ((1-κ)·I_i)·G_j·W_ij`.
-#[inline]
+#[inline(always)]
 pub(crate) fn trace_in(e: &mut [f32], w: &[f32], inputs: &[f32], g: &[f32], kappa: f32) {
     let n = g.len();
     let one_minus = 1.0 - kappa;
@@ -36,7 +36,7 @@ pub(crate) fn trace_in(e: &mut [f32], w: &[f32], inputs: &[f32], g: &[f32], kapp
 /// The second half of eq. 12 (`W_ij ← W_ij·(1/s_j)`, flushed) fused with eq. 14 in one
 /// pass over W and e: the same arithmetic as `projection::normalize_in` followed by
 /// [`trace_in`], for the usual case where no column of W summed to 0.
-#[inline]
+#[inline(always)]
 pub(crate) fn normalize_and_trace_in(
     e: &mut [f32],
     w: &mut [f32],
@@ -64,7 +64,7 @@ pub(crate) fn normalize_and_trace_in(
 /// For `k ≠ action` the second term is exactly 0, so the action's column is computed
 /// first (into `tmp`, length n_feat), the whole matrix decays in one contiguous pass,
 /// and the column is written back.
-#[inline]
+#[inline(always)]
 pub(crate) fn trace_out(
     e: &mut [f32],
     w: &[f32],

@@ -40,6 +40,7 @@ mod network;
 mod predictor;
 mod projection;
 mod rng;
+mod simd;
 mod solidification;
 mod state;
 

@@ -31,6 +31,7 @@ impl WindowScratch {
 /// Reaches up to [`SHORT_REACH`] take the maximum of `2r+1` shifted copies (vectorised,
 /// at most 17 passes); longer ones use van Herk / Gil-Werman, three passes whatever `r`.
 /// Either way the cost is bounded by a constant times `n`.
+#[inline(always)]
 pub(crate) fn window_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     if r <= SHORT_REACH {
         shifted_max(x, r, s, out)
@@ -42,6 +43,7 @@ pub(crate) fn window_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [
 /// Reach up to which [`window_max`] uses shifted copies.
 const SHORT_REACH: usize = 8;
 
+#[inline(always)]
 fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     let n = x.len();
     let p = &mut s.padded[..n + 2 * r];
@@ -56,6 +58,7 @@ fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     }
 }
 
+#[inline(always)]
 fn van_herk(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     let n = x.len();
     let w = 2 * r + 1;
@@ -91,6 +94,7 @@ fn van_herk(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
 
 /// Eq. 2: `winner_j` iff `F_j > 0` and `F_j ≥ F_m` for every `|m - j| ≤ N` (ties all win).
 /// `local_max` is scratch that receives the window maxima.
+#[inline(always)]
 pub(crate) fn winners(
     f: &[f32],
     n: usize,
@@ -106,6 +110,7 @@ pub(crate) fn winners(
 
 /// Eq. 3: `G_j = F_j` for a winner; otherwise `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}`
 /// where such an m exists, else 0. `tmp` is scratch of length n_feat.
+#[inline(always)]
 pub(crate) fn contrast(
     f: &[f32],
     win: &[bool],
@@ -131,7 +136,7 @@ pub(crate) fn contrast(
 /// The indices of the non-zero entries of `g`, ascending, into `out`; returns how many.
 /// Branch-free, so a random activity pattern costs no mispredictions; the sums over
 /// active features (eq. 4, B.7, eq. 21) then visit them in the same order as a scan.
-#[inline]
+#[inline(always)]
 pub(crate) fn active(g: &[f32], out: &mut [u32]) -> usize {
     let mut n = 0;
     for (j, &gj) in g.iter().enumerate() {

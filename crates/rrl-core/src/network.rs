@@ -5,6 +5,7 @@ use alloc::vec::Vec;
 
 use crate::lwta::{self, WindowScratch};
 use crate::rng::NoiseRng;
+use crate::simd::{Body, Kernel};
 use crate::{Error, MAX_INPUT, MAX_INTERNAL, MAX_REWARD, NetworkConfig, NetworkState};
 use crate::{activation, eligibility, predictor, projection, solidification};
 
@@ -41,6 +42,8 @@ struct Scratch {
     g_new: Vec<f32>,
     votes: Vec<f32>,
     tmp: Vec<f32>,
+    /// Random bits of the feature noise.
+    bits: Vec<u32>,
     /// Scratch of the W update; holds 1/s_j from step 7.4 until step 9.
     learn_in: projection::LearnScratch,
     learn_out: projection::LearnScratch,
@@ -71,6 +74,7 @@ impl Scratch {
             g_new: vec![0.0; n],
             votes: vec![0.0; cfg.n_actions],
             tmp: vec![0.0; n],
+            bits: vec![0; n],
             learn_in: projection::LearnScratch::new(n),
             learn_out: projection::LearnScratch::new(n),
             window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
@@ -112,6 +116,8 @@ pub struct Network {
     /// Whether the step buffers hold a step's results (false until the first step).
     reported: bool,
     scratch: Scratch,
+    /// The instruction set the step runs with (results do not depend on it).
+    kernel: Kernel,
 }
 
 impl Network {
@@ -155,7 +161,15 @@ impl Network {
             last_action: 0,
             reported: false,
             scratch,
+            kernel: Kernel::detect(),
         }
+    }
+
+    /// The same network, stepping with kernel `k` (tests compare the kernels).
+    #[cfg(test)]
+    pub(crate) fn with_kernel(mut self, k: Kernel) -> Self {
+        self.kernel = k;
+        self
     }
 
     /// The configuration (never changed by learning).
@@ -211,7 +225,7 @@ impl Network {
         }
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
-        if let Err(e) = self.step_inner(inputs, reward, true) {
+        if let Err(e) = self.kernel.run(StepBody(self, inputs, reward, true)) {
             self.rng = rng_before;
             self.reported = false; // the step buffers may hold a partial step
             return Err(e);
@@ -224,7 +238,7 @@ impl Network {
     pub fn act(&mut self, inputs: &[f32]) -> Result<StepReport<'_>, Error> {
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
-        if let Err(e) = self.step_inner(inputs, 0.0, false) {
+        if let Err(e) = self.kernel.run(StepBody(self, inputs, 0.0, false)) {
             self.rng = rng_before;
             self.reported = false; // the step buffers may hold a partial step
             return Err(e);
@@ -269,7 +283,9 @@ impl Network {
     }
 
     /// The step proper, on checked inputs. Everything that can fail is checked before
-    /// the state changes.
+    /// the state changes. Inlined into each [`Kernel::run`] copy, so that it is
+    /// vectorised for that kernel.
+    #[inline(always)]
     fn step_inner(&mut self, inputs: &[f32], reward: f32, learn: bool) -> Result<(), Error> {
         let c = self.config;
         let sc = &mut self.scratch;
@@ -277,9 +293,7 @@ impl Network {
 
         // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
         projection::net_input(&st.w_in, inputs, &mut sc.z);
-        for zj in sc.z.iter_mut() {
-            *zj += self.rng.symmetric(c.noise_f);
-        }
+        self.rng.add_symmetric(c.noise_f, &mut sc.z, &mut sc.bits);
         if sc.z.iter().any(|z| !z.is_finite()) {
             return Err(Error::NumericalOverflow { quantity: "z" });
         }
@@ -420,6 +434,18 @@ impl Network {
         st.action = action as i32;
         activation::raise_threshold(&mut st.max_z, &sc.z);
         Ok(())
+    }
+}
+
+/// `Network::step_inner(inputs, reward, learn)` as a [`Body`] for [`Kernel::run`].
+struct StepBody<'a>(&'a mut Network, &'a [f32], f32, bool);
+
+impl Body for StepBody<'_> {
+    type Output = Result<(), Error>;
+    #[inline(always)]
+    fn call(self) -> Self::Output {
+        let StepBody(net, inputs, reward, learn) = self;
+        net.step_inner(inputs, reward, learn)
     }
 }
 

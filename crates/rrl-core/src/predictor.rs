@@ -2,7 +2,7 @@
 
 /// B.7: `P(x) = G·W̄`, summed in feature order over the active features `act` (the
 /// non-zero entries of G; silent features add exactly nothing).
-#[inline]
+#[inline(always)]
 pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
     let mut p = 0.0f32;
     for &j in act {
@@ -12,13 +12,13 @@ pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
 }
 
 /// Eq. 20: the internal reinforcement `R' = R + λ·P_new - p`.
-#[inline]
+#[inline(always)]
 pub(crate) fn internal_reinforcement(reward: f32, lambda: f32, p_new: f32, p_prev: f32) -> f32 {
     reward + lambda * p_new - p_prev
 }
 
 /// B.5: `W̄_new = W̄ + μ·R'·W̿` (evaluated as `W̄ + (μ·R')·W̿`), into `out`.
-#[inline]
+#[inline(always)]
 pub(crate) fn learn_into(
     pred_w: &[f32],
     pred_trace: &[f32],
@@ -34,7 +34,7 @@ pub(crate) fn learn_into(
 
 /// B.8: `W̿ ← G + υ·W̿`, flushed to 0 below [`crate::eligibility::TRACE_FLOOR`]
 /// like the other traces.
-#[inline]
+#[inline(always)]
 pub(crate) fn trace(pred_trace: &mut [f32], g: &[f32], upsilon: f32) {
     for (t, &gj) in pred_trace.iter_mut().zip(g) {
         *t = crate::eligibility::flush(gj + upsilon * *t);

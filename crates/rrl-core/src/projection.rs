@@ -82,7 +82,7 @@ pub(crate) fn uniform_on_mask(
 }
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
-#[inline]
+#[inline(always)]
 pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
     z.fill(0.0);
     let n = z.len();
@@ -96,7 +96,7 @@ pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
 
 /// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
 /// active features `act` (silent ones, G_j = 0, add exactly nothing).
-#[inline]
+#[inline(always)]
 pub(crate) fn votes(w_out: &[f32], g: &[f32], act: &[u32], a: &mut [f32]) {
     a.fill(0.0);
     let n_act = a.len();
@@ -165,6 +165,7 @@ fn significant(e: f32, cut: f32) -> f32 {
 /// the eligibility pass that follows (`eligibility::normalize_and_trace_in`), which
 /// saves a pass over W. Returns whether some column summed to 0; then
 /// [`normalize_in`] must be used, and it resets those columns to `1/b_j` on the mask.
+#[inline(always)]
 pub(crate) fn learn_in(
     w: &mut [f32],
     e: &[f32],
@@ -188,6 +189,7 @@ pub(crate) fn learn_in(
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
+#[inline(always)]
 fn invert(sums: &mut [f32]) -> bool {
     let mut any_zero = false;
     for s in sums.iter_mut() {
@@ -230,6 +232,7 @@ fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: u
 /// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`]. The per-row factors and
 /// the reciprocals of the row sums are computed in contiguous passes over the features
 /// (no division inside the row loop).
+#[inline(always)]
 pub(crate) fn learn_out(
     w: &mut [f32],
     e: &[f32],
@@ -277,6 +280,7 @@ pub(crate) fn learn_out(
 }
 
 /// Eq. 25 for rows of a compile-time width `A`, with each row's sum into `sums`.
+#[inline(always)]
 fn update_rows<const A: usize>(
     w: &mut [f32],
     e: &[f32],
@@ -302,6 +306,7 @@ fn update_rows<const A: usize>(
 }
 
 /// [`update_rows`] for any width.
+#[inline(always)]
 fn update_rows_dyn(
     w: &mut [f32],
     e: &[f32],
@@ -322,6 +327,7 @@ fn update_rows_dyn(
 }
 
 /// Eq. 13's multiply by the row's reciprocal sum, rows of width `A`.
+#[inline(always)]
 fn scale_rows<const A: usize>(w: &mut [f32], inv: &[f32]) {
     let (w_rows, _) = w.as_chunks_mut::<A>();
     for (w_row, &i) in w_rows.iter_mut().zip(inv) {

@@ -65,6 +65,33 @@ impl NoiseRng {
         gain * (2.0 * self.unit() - 1.0)
     }
 
+    /// `out_j += symmetric(gain)` for each j in order: the same draws and sums as
+    /// calling [`NoiseRng::symmetric`] once per entry. The 32-bit draws go to `bits`
+    /// (scratch, at least `out.len()` long) first, so the conversion vectorises.
+    #[inline(always)]
+    pub(crate) fn add_symmetric(&mut self, gain: f32, out: &mut [f32], bits: &mut [u32]) {
+        let bits = &mut bits[..out.len()];
+        let start = match (self.spare, bits.first_mut()) {
+            (Some(low), Some(first)) => {
+                *first = low;
+                self.spare = None;
+                1
+            }
+            _ => 0,
+        };
+        let (pairs, last) = bits[start..].as_chunks_mut::<2>();
+        for pair in pairs {
+            let x = self.inner.next_u64();
+            *pair = [(x >> 32) as u32, x as u32];
+        }
+        if let [b] = last {
+            *b = self.next_u32();
+        }
+        for (o, &b) in out.iter_mut().zip(bits.iter()) {
+            *o += gain * (2.0 * ((b >> 8) as f32 * INV_2_24) - 1.0);
+        }
+    }
+
     /// `true` with probability `p` (for `p` in [0, 1]; `p = 1` is always `true`).
     #[inline]
     pub fn bernoulli(&mut self, p: f32) -> bool {
@@ -93,6 +120,25 @@ mod tests {
         let mut c = NoiseRng::from_state(bytes, spare);
         for _ in 0..9 {
             assert_eq!(a.unit().to_bits(), c.unit().to_bits());
+        }
+    }
+
+    #[test]
+    fn batched_noise_is_the_same_draws() {
+        for (n, skip) in [(0, 0), (1, 0), (5, 1), (6, 0), (250, 1), (251, 0)] {
+            let mut a = NoiseRng::seed_from_u64(3);
+            for _ in 0..skip {
+                a.unit();
+            }
+            let mut b = a.clone();
+            let mut x = alloc::vec![0.5f32; n];
+            let mut y = x.clone();
+            for v in x.iter_mut() {
+                *v += a.symmetric(0.05);
+            }
+            b.add_symmetric(0.05, &mut y, &mut alloc::vec![0; n]);
+            assert_eq!(x, y);
+            assert_eq!(a, b);
         }
     }
 

@@ -6,7 +6,7 @@
 /// `modulation` caches M. It changes only where R̄ changes (R' > 0 and g_j ≠ 0), so only
 /// those entries are recomputed; the cache equals eq. 23 applied to every j.
 /// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing).
-#[inline]
+#[inline(always)]
 pub(crate) fn accumulate(
     solid: &mut [f32],
     modulation: &mut [f32],
@@ -33,7 +33,7 @@ pub(crate) fn accumulate(
 pub const MIN_PLASTICITY: f32 = 7.888_609e-31;
 
 /// Eq. 23 for one unit, floored at [`MIN_PLASTICITY`].
-#[inline]
+#[inline(always)]
 pub(crate) fn plasticity(solid: f32, accum_rate: f32) -> f32 {
     libm::expf(-accum_rate * solid).max(MIN_PLASTICITY)
 }
