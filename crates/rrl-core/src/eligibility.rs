@@ -1,4 +1,5 @@
-//! Eligibility traces (eq. 14-15), discretised exactly over one step.
+//! Eligibility traces of W (eq. 14; eq. 15 for W' is in `output`), discretised exactly
+//! over one step.
 //!
 //! `τ de/dt = -e + x` held over one step gives `e ← κ·e + (1-κ)·x` with `κ = exp(-1/τ)`.
 //!
@@ -59,37 +60,6 @@ pub(crate) fn normalize_and_trace_in(
     }
 }
 
-/// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W').
-///
-/// For `k ≠ action` the second term is exactly 0, so the action's column is computed
-/// first (into `tmp`, length n_feat), the whole matrix decays in one contiguous pass,
-/// and the column is written back.
-#[inline(always)]
-pub(crate) fn trace_out(
-    e: &mut [f32],
-    w: &[f32],
-    g: &[f32],
-    action: usize,
-    kappa: f32,
-    tmp: &mut [f32],
-) {
-    let n_act = e.len() / g.len().max(1);
-    let one_minus = 1.0 - kappa;
-    for ((t, &gj), (e_row, w_row)) in tmp
-        .iter_mut()
-        .zip(g)
-        .zip(e.chunks_exact(n_act).zip(w.chunks_exact(n_act)))
-    {
-        *t = flush(kappa * e_row[action] + one_minus * gj * w_row[action]);
-    }
-    for ejk in e.iter_mut() {
-        *ejk = flush(kappa * *ejk);
-    }
-    for (&t, e_row) in tmp.iter().zip(e.chunks_exact_mut(n_act)) {
-        e_row[action] = t;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,16 +71,6 @@ mod tests {
         trace_in(&mut e, &[0.5, 1.0, 0.5, 0.0], &[1.0, 2.0], &[0.6, 0.0], 0.5);
         // e00 = 0.1 + 0.5·1·0.6·0.5; e01 = 0 + 0; e10 = 0 + 0.5·2·0.6·0.5; e11 = 0.2
         assert_eq!(e, [0.1 + 0.15, 0.0, 0.3, 0.2]);
-        let mut e2 = [1.0, 1.0, 0.0, 0.0];
-        trace_out(
-            &mut e2,
-            &[0.5, 0.5, 0.25, 0.75],
-            &[0.8, 0.4],
-            1,
-            0.5,
-            &mut [0.0; 2],
-        );
-        assert_eq!(e2, [0.5, 0.5 + 0.5 * 0.8 * 0.5, 0.0, 0.5 * 0.4 * 0.75]);
     }
 
     #[test]

@@ -37,12 +37,14 @@ mod eligibility;
 mod error;
 mod lwta;
 mod network;
+mod output;
 mod predictor;
 mod projection;
 mod rng;
 mod simd;
 mod solidification;
 mod state;
+mod view;
 
 pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
 

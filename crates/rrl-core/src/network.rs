@@ -4,8 +4,10 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::lwta::{self, WindowScratch};
+use crate::output::Output;
 use crate::rng::NoiseRng;
 use crate::simd::{Body, Kernel};
+use crate::view::StateView;
 use crate::{Error, MAX_INPUT, MAX_INTERNAL, MAX_REWARD, NetworkConfig, NetworkState};
 use crate::{activation, eligibility, predictor, projection, solidification};
 
@@ -102,10 +104,13 @@ impl Scratch {
 }
 
 /// The learning controller: configuration, state, generator and step buffers.
-#[derive(Debug, Clone)]
 pub struct Network {
     config: NetworkConfig,
-    state: NetworkState,
+    /// SPEC 1.1's state; its `w_out` and `elig_out` are written back from `output`
+    /// when the state is read.
+    view: StateView,
+    /// W' and e' as the step keeps them (action-major).
+    output: Output,
     rng: NoiseRng,
     kappa: f32,
     kappa_out: f32,
@@ -149,11 +154,18 @@ impl Network {
     fn assemble(config: NetworkConfig, state: NetworkState, rng: NoiseRng) -> Self {
         let mut scratch = Scratch::new(&config);
         scratch.derive(&config, &state);
+        let output = Output::from_dense(
+            &state.w_out,
+            &state.elig_out,
+            &state.mask_out,
+            config.n_features,
+        );
         Self {
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
-            state,
+            view: StateView::new(state),
+            output,
             rng,
             r_internal: 0.0,
             prediction: 0.0,
@@ -179,14 +191,22 @@ impl Network {
 
     /// The state, under SPEC 1.1's names.
     pub fn state(&self) -> &NetworkState {
-        &self.state
+        let output = &self.output;
+        self.view
+            .get(|s| output.to_dense(&mut s.w_out, &mut s.elig_out))
     }
 
     /// Replace the state after checking its shapes and invariants; on error nothing changes.
     pub fn set_state(&mut self, state: NetworkState) -> Result<(), Error> {
         state.validate(&self.config)?;
-        self.state = state;
-        self.scratch.derive(&self.config, &self.state);
+        self.scratch.derive(&self.config, &state);
+        self.output = Output::from_dense(
+            &state.w_out,
+            &state.elig_out,
+            &state.mask_out,
+            self.config.n_features,
+        );
+        self.view = StateView::new(state);
         self.reported = false; // the last report described the old state
         Ok(())
     }
@@ -208,7 +228,9 @@ impl Network {
 
     /// Start a new episode (SPEC 1.2, `reset_traces`).
     pub fn reset_traces(&mut self) {
-        self.state.reset_traces();
+        // Both layouts of e' become 0, so the dense one stays as current as it was.
+        self.view.get_mut_fresh().reset_traces();
+        self.output.reset_traces();
         self.scratch.n_active_prev = 0;
     }
 
@@ -289,7 +311,13 @@ impl Network {
     fn step_inner(&mut self, inputs: &[f32], reward: f32, learn: bool) -> Result<(), Error> {
         let c = self.config;
         let sc = &mut self.scratch;
-        let st = &mut self.state;
+        // `act` changes no state, so the dense copies stay current; a step's do not.
+        // The step never reads `st.w_out` / `st.elig_out` (they may be stale).
+        let st = if learn {
+            self.view.get_mut()
+        } else {
+            self.view.get_mut_fresh()
+        };
 
         // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
         projection::net_input(&st.w_in, inputs, &mut sc.z);
@@ -373,24 +401,13 @@ impl Network {
             }
             pending_normalize = !empty_column;
             // 7.5 Output weights (eq. 25, 13).
-            projection::learn_out(
-                &mut st.w_out,
-                &st.elig_out,
-                &st.mask_out,
-                &sc.fan_out,
-                m,
-                c.alpha_out * r,
-                &mut sc.learn_out,
-            );
+            self.output
+                .learn(m, c.alpha_out * r, &sc.fan_out, &mut sc.learn_out);
         }
 
         // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.
-        projection::votes(
-            &st.w_out,
-            &sc.g_new,
-            &sc.active[..sc.n_active],
-            &mut sc.votes,
-        );
+        self.output
+            .votes(&sc.g_new, &sc.active[..sc.n_active], &mut sc.votes);
         for a in sc.votes.iter_mut() {
             *a += self.rng.symmetric(c.noise_a);
         }
@@ -415,14 +432,7 @@ impl Network {
         } else {
             eligibility::trace_in(&mut st.elig_in, &st.w_in, inputs, &sc.g_new, self.kappa);
         }
-        eligibility::trace_out(
-            &mut st.elig_out,
-            &st.w_out,
-            &sc.g_new,
-            action,
-            self.kappa_out,
-            &mut sc.tmp,
-        );
+        self.output.trace(&sc.g_new, action, self.kappa_out);
         // 10. Predictor trace (B.8).
         predictor::trace(&mut st.pred_trace, &sc.g_new, c.upsilon);
         // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.
@@ -434,6 +444,37 @@ impl Network {
         st.action = action as i32;
         activation::raise_threshold(&mut st.max_z, &sc.z);
         Ok(())
+    }
+}
+
+impl Clone for Network {
+    fn clone(&self) -> Self {
+        Self {
+            config: self.config,
+            view: StateView::new(self.state().clone()),
+            output: self.output.clone(),
+            rng: self.rng.clone(),
+            kappa: self.kappa,
+            kappa_out: self.kappa_out,
+            r_internal: self.r_internal,
+            prediction: self.prediction,
+            learned: self.learned,
+            last_action: self.last_action,
+            reported: self.reported,
+            scratch: self.scratch.clone(),
+            kernel: self.kernel,
+        }
+    }
+}
+
+impl core::fmt::Debug for Network {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Network")
+            .field("config", &self.config)
+            .field("state", self.state())
+            .field("rng", &self.rng)
+            .field("kernel", &self.kernel)
+            .finish_non_exhaustive()
     }
 }
 

@@ -1,9 +1,9 @@
 //! The two sparse projections, W (inputs → features) and W' (features → actions):
-//! initialisation (eq. 6-7), the forward products (eq. 1, eq. 4), and the
-//! normalised Hebbian update (eq. 24-25 followed by eq. 12-13).
+//! initialisation (eq. 6-7), W's forward product (eq. 1), and the normalised Hebbian
+//! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
 //!
-//! Storage is dense and masked: W is `[n_in, n_feat]` row-major and W' is
-//! `[n_feat, n_act]` row-major, with zeros off the mask. Every loop runs along the
+//! Storage is dense and masked: W is `[n_in, n_feat]` row-major (W' is kept
+//! transposed, `[n_act, n_feat]`, by `output`), with zeros off the mask. Every loop runs along the
 //! contiguous feature axis of W, so it vectorises without reordering any sum (each
 //! `Z_j` and each column sum is accumulated in input order, as a scalar loop would),
 //! which keeps results bit-identical across builds.
@@ -94,22 +94,7 @@ pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
     }
 }
 
-/// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
-/// active features `act` (silent ones, G_j = 0, add exactly nothing).
-#[inline(always)]
-pub(crate) fn votes(w_out: &[f32], g: &[f32], act: &[u32], a: &mut [f32]) {
-    a.fill(0.0);
-    let n_act = a.len();
-    for &j in act {
-        let j = j as usize;
-        let gj = g[j];
-        for (ak, &w) in a.iter_mut().zip(&w_out[j * n_act..(j + 1) * n_act]) {
-            *ak += w * gj;
-        }
-    }
-}
-
-/// Per-feature scratch of [`learn_in`] and [`learn_out`].
+/// Per-feature scratch of [`learn_in`].
 #[derive(Debug, Clone)]
 pub(crate) struct LearnScratch {
     /// a_j = (α·R')·M_j.
@@ -223,116 +208,6 @@ fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: u
             if s == 0.0 && on {
                 *wij = 1.0 / b as f32;
             }
-        }
-    }
-}
-
-/// Eq. 25 then eq. 13 on W': `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row
-/// divided by its sum; a row summing to 0 is reset to `1/b'_j` on its mask. The product
-/// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`]. The per-row factors and
-/// the reciprocals of the row sums are computed in contiguous passes over the features
-/// (no division inside the row loop).
-#[inline(always)]
-pub(crate) fn learn_out(
-    w: &mut [f32],
-    e: &[f32],
-    mask: &[bool],
-    fan: &[u32],
-    m: &[f32],
-    alpha_r: f32,
-    sc: &mut LearnScratch,
-) {
-    let n_feat = m.len();
-    let n_act = w.len() / n_feat.max(1);
-    sc.prepare(m, alpha_r);
-    let (rate, cut, sums) = (
-        &sc.rate[..n_feat],
-        &sc.cut[..n_feat],
-        &mut sc.colsum[..n_feat],
-    );
-    // The paper's 6 actions get a loop unrolled at compile time (rows as [f32; 6]).
-    match n_act {
-        6 => update_rows::<6>(w, e, rate, cut, sums),
-        _ => update_rows_dyn(w, e, rate, cut, sums, n_act),
-    }
-    // Eq. 13: reciprocals in one vectorised pass, then a multiply per synapse.
-    let reset = invert(sums);
-    match n_act {
-        6 => scale_rows::<6>(w, sums),
-        _ => {
-            for (w_row, &inv) in w.chunks_exact_mut(n_act).zip(sums.iter()) {
-                for wjk in w_row {
-                    *wjk = flush(*wjk * inv);
-                }
-            }
-        }
-    }
-    if reset {
-        let rows = w.chunks_exact_mut(n_act).zip(mask.chunks_exact(n_act));
-        for ((w_row, m_row), (&inv, &b)) in rows.zip(sums.iter().zip(fan)) {
-            if inv == 0.0 {
-                for (wjk, &on) in w_row.iter_mut().zip(m_row) {
-                    *wjk = if on { 1.0 / b as f32 } else { 0.0 };
-                }
-            }
-        }
-    }
-}
-
-/// Eq. 25 for rows of a compile-time width `A`, with each row's sum into `sums`.
-#[inline(always)]
-fn update_rows<const A: usize>(
-    w: &mut [f32],
-    e: &[f32],
-    rate: &[f32],
-    cut: &[f32],
-    sums: &mut [f32],
-) {
-    let (w_rows, _) = w.as_chunks_mut::<A>();
-    let (e_rows, _) = e.as_chunks::<A>();
-    for ((w_row, e_row), ((&aj, &cj), s)) in w_rows
-        .iter_mut()
-        .zip(e_rows)
-        .zip(rate.iter().zip(cut).zip(sums))
-    {
-        let mut sum = 0.0f32;
-        for k in 0..A {
-            let wjk = (w_row[k] + aj * significant(e_row[k], cj)).max(0.0); // eq. 25
-            w_row[k] = wjk;
-            sum += wjk;
-        }
-        *s = sum;
-    }
-}
-
-/// [`update_rows`] for any width.
-#[inline(always)]
-fn update_rows_dyn(
-    w: &mut [f32],
-    e: &[f32],
-    rate: &[f32],
-    cut: &[f32],
-    sums: &mut [f32],
-    n_act: usize,
-) {
-    let rows = w.chunks_exact_mut(n_act).zip(e.chunks_exact(n_act));
-    for ((w_row, e_row), ((&aj, &cj), s)) in rows.zip(rate.iter().zip(cut).zip(sums)) {
-        let mut sum = 0.0f32;
-        for (wjk, &ejk) in w_row.iter_mut().zip(e_row) {
-            *wjk = (*wjk + aj * significant(ejk, cj)).max(0.0); // eq. 25
-            sum += *wjk;
-        }
-        *s = sum;
-    }
-}
-
-/// Eq. 13's multiply by the row's reciprocal sum, rows of width `A`.
-#[inline(always)]
-fn scale_rows<const A: usize>(w: &mut [f32], inv: &[f32]) {
-    let (w_rows, _) = w.as_chunks_mut::<A>();
-    for (w_row, &i) in w_rows.iter_mut().zip(inv) {
-        for wjk in w_row.iter_mut() {
-            *wjk = flush(*wjk * i);
         }
     }
 }

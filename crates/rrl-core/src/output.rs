@@ -1,0 +1,135 @@
+//! W' (features → actions) as the step stores it: action-major, so that every pass
+//! runs along the contiguous feature axis: the votes (eq. 4), the update and
+//! normalisation (eq. 25, 13) and the eligibility (eq. 15).
+//!
+//! SPEC 1.1's `w_out` / `elig_out` are `[n_feat, n_act]` (feature-major); here they are
+//! transposed, `[n_act, n_feat]`, the same shape as W's `[n_in, n_feat]`. Row j of W'
+//! is column j here, so eq. 13's row sum `Σ_k W'_jk` is accumulated over k in the
+//! same order as before, and every result is bit-identical to the feature-major
+//! loops; the passes of W (`projection::learn_in`, `normalize_in`) serve both. The
+//! dense layout is written back only when the state is read (`view`).
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::eligibility::flush;
+use crate::projection::{self, LearnScratch};
+
+/// W'ᵀ, e'ᵀ and the mask, `[n_act, n_feat]`.
+#[derive(Debug, Clone)]
+pub(crate) struct Output {
+    /// W'ᵀ: `w[k * n_feat + j]` is W'_jk.
+    w: Vec<f32>,
+    /// e'ᵀ (eq. 15).
+    e: Vec<f32>,
+    /// The mask, transposed (for eq. 13's reset of a row summing to 0).
+    mask: Vec<bool>,
+    n_feat: usize,
+}
+
+/// `dst[c * rows + r] = src[r * cols + c]`.
+fn transpose<T: Copy>(src: &[T], rows: usize, cols: usize, dst: &mut [T]) {
+    for r in 0..rows {
+        for c in 0..cols {
+            dst[c * rows + r] = src[r * cols + c];
+        }
+    }
+}
+
+impl Output {
+    /// From SPEC 1.1's feature-major `w_out`, `elig_out`, `mask_out`.
+    pub(crate) fn from_dense(w: &[f32], e: &[f32], mask: &[bool], n_feat: usize) -> Self {
+        let n_act = w.len() / n_feat.max(1);
+        let mut out = Self {
+            w: vec![0.0; w.len()],
+            e: vec![0.0; e.len()],
+            mask: vec![false; mask.len()],
+            n_feat,
+        };
+        transpose(w, n_feat, n_act, &mut out.w);
+        transpose(e, n_feat, n_act, &mut out.e);
+        transpose(mask, n_feat, n_act, &mut out.mask);
+        out
+    }
+
+    /// Write W' and e' back in SPEC 1.1's feature-major layout.
+    pub(crate) fn to_dense(&self, w: &mut [f32], e: &mut [f32]) {
+        let n_act = self.w.len() / self.n_feat.max(1);
+        transpose(&self.w, n_act, self.n_feat, w);
+        transpose(&self.e, n_act, self.n_feat, e);
+    }
+
+    /// `reset_traces`: e' = 0.
+    pub(crate) fn reset_traces(&mut self) {
+        self.e.fill(0.0);
+    }
+
+    /// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
+    /// active features `act` (silent ones, G_j = 0, add exactly nothing).
+    #[inline(always)]
+    pub(crate) fn votes(&self, g: &[f32], act: &[u32], a: &mut [f32]) {
+        let n = self.n_feat;
+        a.fill(0.0);
+        for &j in act {
+            let j = j as usize;
+            let gj = g[j];
+            for (k, ak) in a.iter_mut().enumerate() {
+                *ak += self.w[k * n + j] * gj;
+            }
+        }
+    }
+
+    /// Eq. 25 then eq. 13: `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row of
+    /// W' (column here) divided by its sum; a row summing to 0 is reset to `1/b'_j` on
+    /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`projection`).
+    #[inline(always)]
+    pub(crate) fn learn(&mut self, m: &[f32], alpha_r: f32, fan: &[u32], sc: &mut LearnScratch) {
+        projection::learn_in(&mut self.w, &self.e, m, alpha_r, sc);
+        projection::normalize_in(&mut self.w, &self.mask, fan, sc);
+    }
+
+    /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'),
+    /// evaluated as `κ'·e' + ((1-κ')·G_j)·W'_jk` on the action's row and as `κ'·e'` on
+    /// the others, where the second term is exactly 0.
+    #[inline(always)]
+    pub(crate) fn trace(&mut self, g: &[f32], action: usize, kappa: f32) {
+        let n = self.n_feat;
+        let one_minus = 1.0 - kappa;
+        for (k, (e_row, w_row)) in self
+            .e
+            .chunks_exact_mut(n)
+            .zip(self.w.chunks_exact(n))
+            .enumerate()
+        {
+            if k == action {
+                for ((e, &w), &gj) in e_row.iter_mut().zip(w_row).zip(g) {
+                    *e = flush(kappa * *e + one_minus * gj * w);
+                }
+            } else {
+                for e in e_row.iter_mut() {
+                    *e = flush(kappa * *e);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq15_by_hand_and_the_dense_round_trip() {
+        // 2 features × 2 actions, feature-major as SPEC 1.1 stores them.
+        let (w, e) = ([0.5, 0.5, 0.25, 0.75], [1.0, 1.0, 0.0, 0.0]);
+        let mut out = Output::from_dense(&w, &e, &[true; 4], 2);
+        out.trace(&[0.8, 0.4], 1, 0.5);
+        let (mut w2, mut e2) = ([0.0; 4], [0.0; 4]);
+        out.to_dense(&mut w2, &mut e2);
+        assert_eq!(w2, w);
+        assert_eq!(e2, [0.5, 0.5 + 0.5 * 0.8 * 0.5, 0.0, 0.5 * 0.4 * 0.75]);
+        let mut a = [0.0; 2];
+        out.votes(&[0.8, 0.4], &[0, 1], &mut a);
+        assert_eq!(a, [0.5 * 0.8 + 0.25 * 0.4, 0.5 * 0.8 + 0.75 * 0.4]);
+    }
+}
