@@ -186,6 +186,7 @@ fn invert(sums: &mut [f32]) -> bool {
 
 /// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and a
 /// column whose sum was 0 reset to `1/b_j` on its mask.
+#[inline(always)]
 pub(crate) fn normalize_in(w: &mut [f32], mask: &[bool], fan: &[u32], sc: &LearnScratch) {
     let n = sc.colsum.len();
     let inv = &sc.colsum[..n];

@@ -32,10 +32,23 @@ pub(crate) fn accumulate(
 /// invariant and keeps subnormals off the hot path; such a feature is frozen either way.
 pub const MIN_PLASTICITY: f32 = 7.888_609e-31;
 
+/// Beyond this exponent eq. 23 is below [`MIN_PLASTICITY`]: `exp(-70) < 4·10^-31 < 2^-100`.
+const FLOORED_BEYOND: f32 = 70.0;
+
 /// Eq. 23 for one unit, floored at [`MIN_PLASTICITY`].
-#[inline(always)]
+///
+/// Where `exp` would be below the floor anyway, the floor is returned without calling
+/// it: `libm::expf` computes an f32 subnormal on its way to an underflowing result,
+/// which costs ~100 cycles on x86 (it was a fifth of the step's time once features had
+/// solidified). The result is the same.
+#[inline]
 pub(crate) fn plasticity(solid: f32, accum_rate: f32) -> f32 {
-    libm::expf(-accum_rate * solid).max(MIN_PLASTICITY)
+    let x = accum_rate * solid;
+    if x > FLOORED_BEYOND {
+        MIN_PLASTICITY
+    } else {
+        libm::expf(-x).max(MIN_PLASTICITY)
+    }
 }
 
 #[cfg(test)]
@@ -53,5 +66,13 @@ mod tests {
         assert_eq!(m[0], libm::expf(-0.05 * 0.2));
         assert_eq!(m[1], libm::expf(-0.05));
         assert_eq!(plasticity(1.0e6, 0.05), MIN_PLASTICITY);
+        // The short cut returns what eq. 23 with the floor gives.
+        for x in [69.0f32, 69.5, 70.0, 70.001, 80.0, 87.5, 104.0] {
+            assert_eq!(
+                plasticity(x, 1.0),
+                libm::expf(-x).max(MIN_PLASTICITY),
+                "{x}"
+            );
+        }
     }
 }
