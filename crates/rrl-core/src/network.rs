@@ -380,7 +380,7 @@ impl Network {
                 });
             }
             self.r_internal = r;
-            st.pred_w.copy_from_slice(&sc.pred_w_new);
+            core::mem::swap(&mut st.pred_w, &mut sc.pred_w_new); // the new W̄, no copy
             // 7.3 Solidification (eq. 21-23), over the previous step's G.
             let act_prev = &sc.active_prev[..sc.n_active_prev];
             solidification::accumulate(
@@ -438,7 +438,7 @@ impl Network {
         // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.
         st.p = p_after;
         st.g.copy_from_slice(&sc.g_new);
-        sc.active_prev.copy_from_slice(&sc.active);
+        core::mem::swap(&mut sc.active_prev, &mut sc.active);
         sc.n_active_prev = sc.n_active;
         st.has_prev = true;
         st.action = action as i32;

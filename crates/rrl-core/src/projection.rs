@@ -82,17 +82,41 @@ pub(crate) fn uniform_on_mask(
 }
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
+///
+/// Columns are taken [`BLOCK`] at a time with their sums held in registers across the
+/// inputs. An input of 0 is skipped: its terms `W_ij·0` are ±0, and adding ±0 leaves
+/// every partial sum unchanged (a sum that starts at +0 is never -0), so the result is
+/// the same.
 #[inline(always)]
 pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
-    z.fill(0.0);
     let n = z.len();
+    let mut j0 = 0;
+    while j0 + BLOCK <= n {
+        let mut acc = [0.0f32; BLOCK];
+        for (i, &x) in inputs.iter().enumerate() {
+            if x != 0.0 {
+                let row: &[f32; BLOCK] = w_in[i * n + j0..][..BLOCK].try_into().unwrap();
+                for (a, &w) in acc.iter_mut().zip(row) {
+                    *a += w * x;
+                }
+            }
+        }
+        z[j0..j0 + BLOCK].copy_from_slice(&acc);
+        j0 += BLOCK;
+    }
+    let tail = &mut z[j0..];
+    tail.fill(0.0);
     for (i, &x) in inputs.iter().enumerate() {
-        let row = &w_in[i * n..(i + 1) * n];
-        for j in 0..n {
-            z[j] += row[j] * x;
+        if x != 0.0 {
+            for (zj, &w) in tail.iter_mut().zip(&w_in[i * n + j0..(i + 1) * n]) {
+                *zj += w * x;
+            }
         }
     }
 }
+
+/// Columns per block of [`net_input`]: 4 AVX-512 registers of sums.
+const BLOCK: usize = 64;
 
 /// Per-feature scratch of [`learn_in`].
 #[derive(Debug, Clone)]
