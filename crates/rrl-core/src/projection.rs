@@ -1,9 +1,9 @@
 //! The two sparse projections, W (inputs → features) and W' (features → actions):
-//! initialisation (eq. 6-7), the forward products (eq. 1, eq. 4), and the
-//! normalised Hebbian update (eq. 24-25 followed by eq. 12-13).
+//! initialisation (eq. 6-7), W's forward product (eq. 1), and the normalised Hebbian
+//! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
 //!
-//! Storage is dense and masked: W is `[n_in, n_feat]` row-major and W' is
-//! `[n_feat, n_act]` row-major, with zeros off the mask. Every loop runs along the
+//! Storage is dense and masked: W is `[n_in, n_feat]` row-major (W' is kept
+//! transposed, `[n_act, n_feat]`, by `output`), with zeros off the mask. Every loop runs along the
 //! contiguous feature axis of W, so it vectorises without reordering any sum (each
 //! `Z_j` and each column sum is accumulated in input order, as a scalar loop would),
 //! which keeps results bit-identical across builds.
@@ -82,34 +82,43 @@ pub(crate) fn uniform_on_mask(
 }
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
-#[inline]
+///
+/// Columns are taken [`BLOCK`] at a time with their sums held in registers across the
+/// inputs. An input of 0 is skipped: its terms `W_ij·0` are ±0, and adding ±0 leaves
+/// every partial sum unchanged (a sum that starts at +0 is never -0), so the result is
+/// the same.
+#[inline(always)]
 pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
-    z.fill(0.0);
     let n = z.len();
+    let mut j0 = 0;
+    while j0 + BLOCK <= n {
+        let mut acc = [0.0f32; BLOCK];
+        for (i, &x) in inputs.iter().enumerate() {
+            if x != 0.0 {
+                let row: &[f32; BLOCK] = w_in[i * n + j0..][..BLOCK].try_into().unwrap();
+                for (a, &w) in acc.iter_mut().zip(row) {
+                    *a += w * x;
+                }
+            }
+        }
+        z[j0..j0 + BLOCK].copy_from_slice(&acc);
+        j0 += BLOCK;
+    }
+    let tail = &mut z[j0..];
+    tail.fill(0.0);
     for (i, &x) in inputs.iter().enumerate() {
-        let row = &w_in[i * n..(i + 1) * n];
-        for j in 0..n {
-            z[j] += row[j] * x;
+        if x != 0.0 {
+            for (zj, &w) in tail.iter_mut().zip(&w_in[i * n + j0..(i + 1) * n]) {
+                *zj += w * x;
+            }
         }
     }
 }
 
-/// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
-/// active features `act` (silent ones, G_j = 0, add exactly nothing).
-#[inline]
-pub(crate) fn votes(w_out: &[f32], g: &[f32], act: &[u32], a: &mut [f32]) {
-    a.fill(0.0);
-    let n_act = a.len();
-    for &j in act {
-        let j = j as usize;
-        let gj = g[j];
-        for (ak, &w) in a.iter_mut().zip(&w_out[j * n_act..(j + 1) * n_act]) {
-            *ak += w * gj;
-        }
-    }
-}
+/// Columns per block of [`net_input`]: 4 AVX-512 registers of sums.
+const BLOCK: usize = 64;
 
-/// Per-feature scratch of [`learn_in`] and [`learn_out`].
+/// Per-feature scratch of [`learn_in`].
 #[derive(Debug, Clone)]
 pub(crate) struct LearnScratch {
     /// a_j = (α·R')·M_j.
@@ -165,6 +174,7 @@ fn significant(e: f32, cut: f32) -> f32 {
 /// the eligibility pass that follows (`eligibility::normalize_and_trace_in`), which
 /// saves a pass over W. Returns whether some column summed to 0; then
 /// [`normalize_in`] must be used, and it resets those columns to `1/b_j` on the mask.
+#[inline(always)]
 pub(crate) fn learn_in(
     w: &mut [f32],
     e: &[f32],
@@ -188,6 +198,7 @@ pub(crate) fn learn_in(
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
+#[inline(always)]
 fn invert(sums: &mut [f32]) -> bool {
     let mut any_zero = false;
     for s in sums.iter_mut() {
@@ -199,6 +210,7 @@ fn invert(sums: &mut [f32]) -> bool {
 
 /// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and a
 /// column whose sum was 0 reset to `1/b_j` on its mask.
+#[inline(always)]
 pub(crate) fn normalize_in(w: &mut [f32], mask: &[bool], fan: &[u32], sc: &LearnScratch) {
     let n = sc.colsum.len();
     let inv = &sc.colsum[..n];
@@ -221,112 +233,6 @@ fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: u
             if s == 0.0 && on {
                 *wij = 1.0 / b as f32;
             }
-        }
-    }
-}
-
-/// Eq. 25 then eq. 13 on W': `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row
-/// divided by its sum; a row summing to 0 is reset to `1/b'_j` on its mask. The product
-/// is evaluated as `((α'·R')·M_j)·e'_jk`, as in [`learn_in`]. The per-row factors and
-/// the reciprocals of the row sums are computed in contiguous passes over the features
-/// (no division inside the row loop).
-pub(crate) fn learn_out(
-    w: &mut [f32],
-    e: &[f32],
-    mask: &[bool],
-    fan: &[u32],
-    m: &[f32],
-    alpha_r: f32,
-    sc: &mut LearnScratch,
-) {
-    let n_feat = m.len();
-    let n_act = w.len() / n_feat.max(1);
-    sc.prepare(m, alpha_r);
-    let (rate, cut, sums) = (
-        &sc.rate[..n_feat],
-        &sc.cut[..n_feat],
-        &mut sc.colsum[..n_feat],
-    );
-    // The paper's 6 actions get a loop unrolled at compile time (rows as [f32; 6]).
-    match n_act {
-        6 => update_rows::<6>(w, e, rate, cut, sums),
-        _ => update_rows_dyn(w, e, rate, cut, sums, n_act),
-    }
-    // Eq. 13: reciprocals in one vectorised pass, then a multiply per synapse.
-    let reset = invert(sums);
-    match n_act {
-        6 => scale_rows::<6>(w, sums),
-        _ => {
-            for (w_row, &inv) in w.chunks_exact_mut(n_act).zip(sums.iter()) {
-                for wjk in w_row {
-                    *wjk = flush(*wjk * inv);
-                }
-            }
-        }
-    }
-    if reset {
-        let rows = w.chunks_exact_mut(n_act).zip(mask.chunks_exact(n_act));
-        for ((w_row, m_row), (&inv, &b)) in rows.zip(sums.iter().zip(fan)) {
-            if inv == 0.0 {
-                for (wjk, &on) in w_row.iter_mut().zip(m_row) {
-                    *wjk = if on { 1.0 / b as f32 } else { 0.0 };
-                }
-            }
-        }
-    }
-}
-
-/// Eq. 25 for rows of a compile-time width `A`, with each row's sum into `sums`.
-fn update_rows<const A: usize>(
-    w: &mut [f32],
-    e: &[f32],
-    rate: &[f32],
-    cut: &[f32],
-    sums: &mut [f32],
-) {
-    let (w_rows, _) = w.as_chunks_mut::<A>();
-    let (e_rows, _) = e.as_chunks::<A>();
-    for ((w_row, e_row), ((&aj, &cj), s)) in w_rows
-        .iter_mut()
-        .zip(e_rows)
-        .zip(rate.iter().zip(cut).zip(sums))
-    {
-        let mut sum = 0.0f32;
-        for k in 0..A {
-            let wjk = (w_row[k] + aj * significant(e_row[k], cj)).max(0.0); // eq. 25
-            w_row[k] = wjk;
-            sum += wjk;
-        }
-        *s = sum;
-    }
-}
-
-/// [`update_rows`] for any width.
-fn update_rows_dyn(
-    w: &mut [f32],
-    e: &[f32],
-    rate: &[f32],
-    cut: &[f32],
-    sums: &mut [f32],
-    n_act: usize,
-) {
-    let rows = w.chunks_exact_mut(n_act).zip(e.chunks_exact(n_act));
-    for ((w_row, e_row), ((&aj, &cj), s)) in rows.zip(rate.iter().zip(cut).zip(sums)) {
-        let mut sum = 0.0f32;
-        for (wjk, &ejk) in w_row.iter_mut().zip(e_row) {
-            *wjk = (*wjk + aj * significant(ejk, cj)).max(0.0); // eq. 25
-            sum += *wjk;
-        }
-        *s = sum;
-    }
-}
-
-/// Eq. 13's multiply by the row's reciprocal sum, rows of width `A`.
-fn scale_rows<const A: usize>(w: &mut [f32], inv: &[f32]) {
-    let (w_rows, _) = w.as_chunks_mut::<A>();
-    for (w_row, &i) in w_rows.iter_mut().zip(inv) {
-        for wjk in w_row.iter_mut() {
-            *wjk = flush(*wjk * i);
         }
     }
 }
