@@ -110,14 +110,18 @@ def run_methods(
     out: Path,
     workers: int = 2,
 ) -> list[MethodRun]:
-    """Run every (available method, experiment, seed) not cached yet; all the runs."""
-    runs = [
-        MethodRun(m, e, s, steps, str(out / _slug(m.name) / e / f"seed-{s}.parquet"))
-        for m in methods
-        if m.available()
-        for e in experiments
-        for s in seeds
-    ]
+    """Run every (method, experiment, seed) not cached yet, and return all the runs. A
+    method that cannot run here (torch missing) is still reported when every one of
+    its runs is in the cache, and left out otherwise."""
+    runs = []
+    for m in methods:
+        mine = [
+            MethodRun(m, e, s, steps, str(out / _slug(m.name) / e / f"seed-{s}.parquet"))
+            for e in experiments
+            for s in seeds
+        ]
+        if m.available() or all(_finished(r) for r in mine):
+            runs += mine
     todo = [r for r in runs if not _finished(r)]
     if workers <= 1 or len(todo) <= 1:
         for r in todo:

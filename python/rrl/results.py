@@ -227,6 +227,13 @@ def _figures(
                     d / "metrics.parquet", columns=["step", "reward", "r_internal"]
                 )
                 parts.append(metrics.assign(variant=f"`{p}` preset", seed=d.name))
+        tuned = [v for v in vs if v.group == "tuned" and v.experiment == exp]
+        for v in tuned:
+            for d in (Path(str(p)) for p in frame.loc[frame["variant"] == v.key, "path"]):
+                metrics = pd.read_parquet(
+                    d / "metrics.parquet", columns=["step", "reward", "r_internal"]
+                )
+                parts.append(metrics.assign(variant="tuned geometry (held-out seeds)", seed=d.name))
         name = f"curves_{exp}.png"
         plots.reinforcement_curves(pd.concat(parts), path=figs / name, title=f"{exp}: R and R'")
         out[f"curves_{exp}"] = name
@@ -249,7 +256,7 @@ def _document(
     seeds: int,
     steps: int,
 ) -> str:
-    unavailable = [x.name for x in methods.METHODS if not x.available()]
+    unavailable = [x.name for x in methods.METHODS if x.name not in set(mm["method"])]
     machine = f"{platform.machine()}, Python {platform.python_version()}"
     parts = [
         "# rrl: results of the reproduction study (issue 5)",
@@ -288,9 +295,10 @@ def _document(
     for p in study.PRESET_NAMES:
         parts += [
             f"## Figure 5 across seeds (`{p}`, policy 3B)",
-            "Each seed's final network is shown each situation of the paper's Figure 5 "
-            "(15 noisy votes, no learning); the table counts the seeds whose choice is "
-            "the paper's action, or one of the same direction.",
+            "Each seed's final network is put in each situation of the paper's Figure 5 "
+            "and its choice taken from 15 noisy votes (no learning); the table counts the "
+            "seeds whose choice is the paper's action, or one of the same direction "
+            "(forward or reverse).",
             _md(fig5[p]),
         ]
     parts += ["## Every shipped arena", _md(group_table(m, mm, "arena"))]

@@ -173,6 +173,6 @@ def method_notes() -> str:
         fields = ", ".join(
             f"{f.name} = {getattr(config, f.name)!r}" for f in dataclasses.fields(config)
         )
-        doc = (type(config).__doc__ or "").strip().splitlines()[0]
-        lines.append(f"- **{name}** ({doc}): {fields}.")
+        doc = " ".join((type(config).__doc__ or "").split()).split(". ")[0].rstrip(".")
+        lines.append(f"- **{name}** ({doc}.): {fields}.")
     return "\n".join(lines)
