@@ -1,0 +1,249 @@
+//! The network: its construction, its public API and the state it keeps. The step
+//! itself, in SPEC 1.2's order, is in `step.rs`; its buffers in `buffers.rs`.
+
+mod buffers;
+mod step;
+
+use buffers::Scratch;
+pub use buffers::StepReport;
+use step::StepBody;
+
+use crate::output::Output;
+use crate::projection;
+use crate::rng::NoiseRng;
+use crate::simd::Kernel;
+use crate::view::StateView;
+use crate::{Error, MAX_INPUT, MAX_REWARD, NetworkConfig, NetworkState};
+
+/// The learning controller: configuration, state, generator and step buffers.
+pub struct Network {
+    config: NetworkConfig,
+    /// SPEC 1.1's state; its `w_out` and `elig_out` are written back from `output`
+    /// when the state is read.
+    view: StateView,
+    /// W' and e' as the step keeps them (action-major).
+    output: Output,
+    rng: NoiseRng,
+    kappa: f32,
+    kappa_out: f32,
+    r_internal: f32,
+    prediction: f32,
+    learned: bool,
+    last_action: usize,
+    /// Whether the step buffers hold a step's results (false until the first step).
+    reported: bool,
+    scratch: Scratch,
+    /// The instruction set the step runs with (results do not depend on it).
+    kernel: Kernel,
+}
+
+impl Network {
+    /// A new network: random masks (SPEC 1.1) and uniform weights on them (eq. 6-7).
+    pub fn new(config: NetworkConfig, seed: u64) -> Result<Self, Error> {
+        config.validate()?;
+        let mut rng = NoiseRng::seed_from_u64(seed);
+        let (n_in, n_feat, n_act) = (config.n_inputs, config.n_features, config.n_actions);
+        let (mask_in, fan_in) = projection::random_mask(&mut rng, n_in, n_feat, config.p_in, true);
+        let (mask_out, fan_out) =
+            projection::random_mask(&mut rng, n_feat, n_act, config.p_out, false);
+        let w_in = projection::uniform_on_mask(&mask_in, &fan_in, n_feat, true);
+        let w_out = projection::uniform_on_mask(&mask_out, &fan_out, n_act, false);
+        let state = NetworkState::fresh(&config, [w_in, w_out], [mask_in, mask_out]);
+        Ok(Self::assemble(config, state, rng))
+    }
+
+    /// A network around a given state (checked first) and generator.
+    pub fn from_parts(
+        config: NetworkConfig,
+        state: NetworkState,
+        rng: NoiseRng,
+    ) -> Result<Self, Error> {
+        config.validate()?;
+        state.validate(&config)?;
+        Ok(Self::assemble(config, state, rng))
+    }
+
+    fn assemble(config: NetworkConfig, state: NetworkState, rng: NoiseRng) -> Self {
+        let mut scratch = Scratch::new(&config);
+        scratch.derive(&config, &state);
+        let output = Output::from_dense(
+            &state.w_out,
+            &state.elig_out,
+            &state.mask_out,
+            config.n_features,
+        );
+        Self {
+            kappa: config.kappa(),
+            kappa_out: config.kappa_out(),
+            config,
+            view: StateView::new(state),
+            output,
+            rng,
+            r_internal: 0.0,
+            prediction: 0.0,
+            learned: false,
+            last_action: 0,
+            reported: false,
+            scratch,
+            kernel: Kernel::detect(),
+        }
+    }
+
+    /// The same network, stepping with kernel `k` (tests compare the kernels).
+    #[cfg(test)]
+    pub(crate) fn with_kernel(mut self, k: Kernel) -> Self {
+        self.kernel = k;
+        self
+    }
+
+    /// The configuration (never changed by learning).
+    pub fn config(&self) -> &NetworkConfig {
+        &self.config
+    }
+
+    /// The state, under SPEC 1.1's names.
+    pub fn state(&self) -> &NetworkState {
+        let output = &self.output;
+        self.view
+            .get(|s| output.to_dense(&mut s.w_out, &mut s.elig_out))
+    }
+
+    /// Replace the state after checking its shapes and invariants; on error nothing changes.
+    pub fn set_state(&mut self, state: NetworkState) -> Result<(), Error> {
+        state.validate(&self.config)?;
+        self.scratch.derive(&self.config, &state);
+        self.output = Output::from_dense(
+            &state.w_out,
+            &state.elig_out,
+            &state.mask_out,
+            self.config.n_features,
+        );
+        self.view = StateView::new(state);
+        self.reported = false; // the last report described the old state
+        Ok(())
+    }
+
+    /// M_j = exp(-accum_rate·R̄_j) of eq. 23 for every feature: its plasticity, in (0, 1].
+    pub fn plasticity(&self) -> &[f32] {
+        &self.scratch.modulation
+    }
+
+    /// The noise generator (its state travels with checkpoints).
+    pub fn rng(&self) -> &NoiseRng {
+        &self.rng
+    }
+
+    /// Replace the noise generator.
+    pub fn set_rng(&mut self, rng: NoiseRng) {
+        self.rng = rng;
+    }
+
+    /// Start a new episode (SPEC 1.2, `reset_traces`).
+    pub fn reset_traces(&mut self) {
+        // Both layouts of e' become 0, so the dense one stays as current as it was.
+        self.view.get_mut_fresh().reset_traces();
+        self.output.reset_traces();
+        self.scratch.n_active_prev = 0;
+    }
+
+    /// One step of SPEC 1.2: `inputs` is I now, `reward` the teacher's R for the action
+    /// of the previous call (`None` means no reinforcement, R = 0; ignored on the first
+    /// step after a reset). On error the state and the generator are unchanged.
+    pub fn step(&mut self, inputs: &[f32], reward: Option<f32>) -> Result<StepReport<'_>, Error> {
+        let reward = reward.unwrap_or(0.0);
+        if !reward.is_finite() {
+            return Err(Error::NonFiniteReward);
+        }
+        if reward.abs() > MAX_REWARD {
+            return Err(Error::RewardTooLarge);
+        }
+        self.check_inputs(inputs)?;
+        let rng_before = self.rng.clone();
+        if let Err(e) = self.kernel.run(StepBody(self, inputs, reward, true)) {
+            self.rng = rng_before;
+            self.reported = false; // the step buffers may hold a partial step
+            return Err(e);
+        }
+        Ok(self.report())
+    }
+
+    /// Steps 1-6 and 8 only: the action the network would choose for `inputs`, with
+    /// no learning and no change to the state (the generator still advances).
+    pub fn act(&mut self, inputs: &[f32]) -> Result<StepReport<'_>, Error> {
+        self.check_inputs(inputs)?;
+        let rng_before = self.rng.clone();
+        if let Err(e) = self.kernel.run(StepBody(self, inputs, 0.0, false)) {
+            self.rng = rng_before;
+            self.reported = false; // the step buffers may hold a partial step
+            return Err(e);
+        }
+        Ok(self.report())
+    }
+
+    /// The breakdown of the last successful `step` or `act`, or `None` before the first.
+    pub fn last_report(&self) -> Option<StepReport<'_>> {
+        self.reported.then(|| self.report())
+    }
+
+    fn report(&self) -> StepReport<'_> {
+        let s = &self.scratch;
+        StepReport {
+            action: self.last_action,
+            r_internal: self.r_internal,
+            prediction: self.prediction,
+            learned: self.learned,
+            z: &s.z,
+            f: &s.f,
+            winners: &s.winners,
+            g: &s.g_new,
+            votes: &s.votes,
+        }
+    }
+
+    fn check_inputs(&self, inputs: &[f32]) -> Result<(), Error> {
+        if inputs.len() != self.config.n_inputs {
+            return Err(Error::InputLength {
+                expected: self.config.n_inputs,
+                got: inputs.len(),
+            });
+        }
+        if let Some(index) = inputs.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NonFiniteInput { index });
+        }
+        match inputs.iter().position(|x| x.abs() > MAX_INPUT) {
+            Some(index) => Err(Error::InputTooLarge { index }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Clone for Network {
+    fn clone(&self) -> Self {
+        Self {
+            config: self.config,
+            view: StateView::new(self.state().clone()),
+            output: self.output.clone(),
+            rng: self.rng.clone(),
+            kappa: self.kappa,
+            kappa_out: self.kappa_out,
+            r_internal: self.r_internal,
+            prediction: self.prediction,
+            learned: self.learned,
+            last_action: self.last_action,
+            reported: self.reported,
+            scratch: self.scratch.clone(),
+            kernel: self.kernel,
+        }
+    }
+}
+
+impl core::fmt::Debug for Network {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Network")
+            .field("config", &self.config)
+            .field("state", self.state())
+            .field("rng", &self.rng)
+            .field("kernel", &self.kernel)
+            .finish_non_exhaustive()
+    }
+}
