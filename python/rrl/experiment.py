@@ -2,7 +2,9 @@
 
 An experiment is arena + car/sensor config + coding + network parameters + teacher +
 number of steps + seed. It is written as a TOML file (``experiments/*.toml``); every
-field below has its unit and default, and the defaults are the paper's. A file is
+field has its unit and default (the top-level ones below, those of the ``[arena]``,
+``[car]``, ``[network]`` and ``[teacher]`` tables in :mod:`rrl.experiment_sections`),
+and the defaults are the paper's. A file is
 parsed, overrides are applied (``--set network.alpha=0.2``), and the result is checked
 field by field (pydantic, then the Rust core's own checks) before a world or a network
 is made. Errors name the field and the allowed values.
@@ -10,18 +12,26 @@ is made. Errors name the field and the allowed values.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from . import _rrl
 from .config import PRESETS, NetworkConfig
 from .errors import InvalidConfig
+from .experiment_sections import (
+    ArenaSpec,
+    CarSpec,
+    NetworkSpec,
+    StageSpec,
+    TeacherSpec,
+    _Strict,
+)
+from .experiment_sections import Until as Until  # still importable from here
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -38,158 +48,6 @@ __all__ = [
     "apply_overrides",
     "load_config",
 ]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
-
-
-class ArenaSpec(_Strict):
-    """Where the car drives."""
-
-    name: str = "room"
-    """A shipped arena (``room``, ``lab``, ``corridor``, ``clutter``) or a path to an
-    arena TOML file (relative paths are taken from the experiment file's folder)."""
-    random_seed: int | None = Field(default=None, ge=0, lt=2**64)
-    """When set, a random arena from the seeded generator instead of ``name``."""
-
-
-class CarSpec(_Strict):
-    """The car, its sonars and the coding of their readings (SPEC 2). Lengths in m."""
-
-    length: float = 0.45
-    """Body length (m)."""
-    width: float = 0.25
-    """Body width (m)."""
-    wheelbase: float = 0.30
-    """Distance between the axles (m)."""
-    steering_deg: float = 25.0
-    """Steering angle of a turn (degrees)."""
-    speed: float = 0.30
-    """Speed while an action is held (m/s)."""
-    step_duration: float = 1.0
-    """Simulated time one action is held (s)."""
-    segments: int = 4
-    """Shape-cast segments per control step (more for fast turns)."""
-    skin: float = 0.002
-    """Gap the car keeps from an obstacle after a contact (m)."""
-    sonar_cone_deg: float = 30.0
-    """Opening angle of each sonar cone (degrees)."""
-    sonar_rays: int = 5
-    """Rays sampling each cone."""
-    sonar_d_min: float = 0.15
-    """Shortest range a sonar reads (m)."""
-    sonar_d_max: float | None = None
-    """Longest range; no echo reads this (m). Unset: ``d_max``, so that "no echo"
-    codes as the coding's far end (SPEC 2)."""
-    sonar_incidence_deg: float = 22.5
-    """A surface met further than this off its normal gives no echo (degrees)."""
-    sonar_noise: float = 0.0
-    """Standard deviation of Gaussian range noise (m)."""
-    sonar_dropout: float = 0.0
-    """Probability that a reading is lost (reads ``sonar_d_max``), in [0, 1]."""
-    sonar_thin_ref_width: float = 0.15
-    """Targets narrower than this are heard only at range <= d_max * width / this (m)."""
-    units_per_sonar: int = 4
-    """Gaussian units per sonar in the coded input (SPEC 2's K)."""
-    d_max: float = 3.0
-    """Range the coding spans (m); units are centred at k * d_max / (K - 1)."""
-
-    def keywords(self) -> dict[str, Any]:
-        """The keywords of ``rrl.World`` (the fields that are set)."""
-        return self.model_dump(exclude_none=True)
-
-
-def _network_spec() -> type[BaseModel]:
-    """The ``[network]`` table: every field of :class:`rrl.NetworkConfig` (documented
-    there, with the paper's defaults) except the sizes that follow from the coding
-    (``n_inputs`` = 2 + 5 * units_per_sonar) and the actions (6)."""
-    fields: dict[str, Any] = {
-        f.name: (f.type, f.default)
-        for f in dataclasses.fields(NetworkConfig)
-        if f.name not in ("n_inputs", "n_actions")
-    }
-    return create_model("NetworkSpec", __base__=_Strict, **fields)
-
-
-if TYPE_CHECKING:
-    NetworkSpec = _Strict
-else:
-    NetworkSpec = _network_spec()
-"""The network's parameters (SPEC 1, Appendix D): ``rrl.NetworkConfig`` without the
-sizes that the coding and the actions fix."""
-
-
-Until = Literal["forever"] | dict[str, Any]
-
-
-class StageSpec(_Strict):
-    """One stage of a staged teacher (the paper's staged learning)."""
-
-    policy: str | None = None
-    """A shipped policy (``policy1``, ``policy2``, ``policy3a``, ``policy3b``,
-    ``exploration``), or"""
-    rules: list[dict[str, Any]] | None = None
-    """rules written out: ``[{when = {hit = "any"}, r = -1.0}, {when = "otherwise", r = 0.8}]``."""
-    until: Until = "forever"
-    """When the next stage takes over: ``"forever"``, ``{steps = 500}`` or
-    ``{hit_rate_below = {rate = 0.05, window = 100}}``."""
-
-    @model_validator(mode="after")
-    def _one_teacher(self) -> StageSpec:
-        if (self.policy is None) == (self.rules is None):
-            raise ValueError("give exactly one of `policy` or `rules`")
-        return self
-
-
-class TeacherSpec(_Strict):
-    """The teacher (SPEC 4): an ordered list of rules, first match gives R. Give one of
-    ``policy``, ``rules``, ``stages`` or ``python``."""
-
-    policy: str | None = None
-    """A shipped policy name; ``policy3b`` when nothing is given."""
-    rules: list[dict[str, Any]] | None = None
-    """Rules written out (see :class:`StageSpec`)."""
-    stages: list[StageSpec] | None = None
-    """A schedule of teachers (staged learning)."""
-    python: str | None = None
-    """``module:function`` of a Python callable ``f(action, reading) -> float``. Opt-in
-    and slower: the loop then runs in Python, one call per step."""
-
-    @model_validator(mode="after")
-    def _at_most_one(self) -> TeacherSpec:
-        given = [k for k in ("policy", "rules", "stages", "python") if getattr(self, k) is not None]
-        if len(given) > 1:
-            raise ValueError(f"give only one of policy, rules, stages, python (got {given})")
-        return self
-
-    def schedule(self) -> list[tuple[_rrl.Teacher, dict[str, Any] | None]]:
-        """The teacher as stages of (Teacher, until); ``None`` means forever."""
-        if self.stages:
-            return [(_teacher(s.policy, s.rules), _until(s.until)) for s in self.stages]
-        return [
-            (_teacher(self.policy or ("policy3b" if not self.rules else None), self.rules), None)
-        ]
-
-
-def _teacher(policy: str | None, rules: list[dict[str, Any]] | None) -> _rrl.Teacher:
-    if rules is not None:
-        return _rrl.Teacher.from_rules(rules)
-    assert policy is not None
-    return _rrl.Teacher.load(_POLICY_ALIASES.get(policy.lower(), policy))
-
-
-def _until(until: Until) -> dict[str, Any] | None:
-    return None if isinstance(until, str) else dict(until)
-
-
-_POLICY_ALIASES = {
-    "1": "policy1",
-    "2": "policy2",
-    "3a": "policy3a",
-    "3b": "policy3b",
-    "collision": "policy3b",
-}
 
 
 class ExperimentConfig(_Strict):

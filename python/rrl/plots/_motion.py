@@ -1,0 +1,170 @@
+"""The car moving in its arena: the paths of Figure 8 and the animated GIF."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from matplotlib.animation import PillowWriter
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
+
+from ._arena import _arena, _draw_arena, _legend_handles, _rectangle
+from ._common import (
+    _ACTUAL_COLOUR,
+    _HIT_COLOUR,
+    ACTION_NAMES,
+    Bounds,
+    FloatArray,
+    PathArg,
+    _bool_column,
+    _figure,
+    _finish,
+    _hits,
+    _one_run,
+    _require,
+)
+
+_CAR_LENGTH = 0.45  # m, the rectangle drawn for the car in the animation
+_CAR_WIDTH = 0.25  # m
+
+
+def paths(
+    metrics: pd.DataFrame,
+    arena: Any,
+    bounds: Bounds | None = None,
+    first: int = 100,
+    last: int = 100,
+    path: PathArg = None,
+    *,
+    seed: int | None = None,
+    variant: str | None = None,
+    title: str | None = None,
+) -> Figure:
+    """The car's path before and after learning: the paper's Figure 8 (A and B).
+
+    Two panels: the (x, y) path during the ``first`` and the ``last`` steps of one run
+    (``seed``/``variant``, default the first run logged), with hits as red crosses,
+    the start as a circle and the end as a square. The line breaks where ``episode``
+    changes (the car was put back at a start). Obstacles are drawn by layer: walls and
+    full-height ones dark, floor-level ones gray, tall-only ones (seen by the up sonar
+    only) light and hatched. ``bounds`` defaults to the arena's, else the path's extent.
+    """
+    run = _one_run(metrics, seed, variant)
+    _require(run, ("x", "y"))
+    obstacles, bounds = _arena(arena, bounds, run)
+    fig = _figure(10.5, 4.6, ncols=2, sharex=True, sharey=True)
+    parts = [("A", "first", run.head(first)), ("B", "last", run.tail(last))]
+    for ax, (letter, which, part) in zip(fig.axes, parts, strict=True):
+        _draw_arena(ax, obstacles, bounds)
+        xs, ys = _broken_path(part)
+        ax.plot(xs, ys, color=_ACTUAL_COLOUR, lw=1.1)
+        if len(part):
+            ax.plot(part["x"].iloc[0], part["y"].iloc[0], "o", color="#2ca02c", ms=6)
+            ax.plot(part["x"].iloc[-1], part["y"].iloc[-1], "s", color=_ACTUAL_COLOUR, ms=5)
+        hits = part[_hits(part)]
+        ax.plot(hits["x"], hits["y"], "x", color=_HIT_COLOUR, ms=7, mew=2)
+        ax.set_title(f"{letter}: {which} {len(part)} steps ({len(hits)} hits)", fontsize=10)
+        ax.set_xlabel("x (m)")
+    fig.axes[0].set_ylabel("y (m)")
+    handles = _legend_handles(obstacles)
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
+    if title:
+        fig.suptitle(title)
+    return _finish(fig, path)
+
+
+def animate(
+    metrics: pd.DataFrame,
+    arena: Any,
+    bounds: Bounds | None,
+    path: str | os.PathLike[str],
+    every: int = 1,
+    fps: int = 10,
+    tail: int = 30,
+    *,
+    seed: int | None = None,
+    variant: str | None = None,
+    start: int = 0,
+    stop: int | None = None,
+    dpi: int = 80,
+) -> Path:
+    """An animated GIF of one run: the car moving in its arena (a moving Figure 8).
+
+    One frame per ``every`` rows of rows ``start:stop`` of one run. The car is a
+    0.45 x 0.25 m rectangle at (x, y, heading) with its front edge dark (red while the
+    front bumper touches; likewise the rear edge); a trail of the last ``tail`` steps
+    fades out; on a hit the car flashes red and leaves a faint red cross. Writes with
+    matplotlib's ``PillowWriter`` and returns ``path``. About 20 ms a frame at 80 dpi.
+    """
+    if every < 1 or fps < 1 or tail < 0:
+        raise ValueError("every and fps must be >= 1 and tail >= 0")
+    run = _one_run(metrics, seed, variant).iloc[start:stop].reset_index(drop=True)
+    _require(run, ("x", "y", "heading"))
+    if run.empty:
+        raise ValueError("no rows to animate")
+    obstacles, bounds = _arena(arena, bounds, run)
+    (x0, y0), (x1, y1) = bounds
+    height = 5.0 * max(y1 - y0, 0.1) / max(x1 - x0, 0.1)
+    fig = Figure(figsize=(5.0, min(max(height, 2.5), 8.0) + 0.4))
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.04, 0.02, 0.92, 0.88))
+    _draw_arena(ax, obstacles, bounds)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+    xy = run[["x", "y"]].to_numpy(dtype=np.float64)
+    heading = run["heading"].to_numpy(dtype=np.float64)
+    hit = _hits(run).to_numpy()
+    front = _bool_column(run, "bumper_front")
+    rear = _bool_column(run, "bumper_rear")
+    episode = run["episode"].to_numpy() if "episode" in run else np.zeros(len(run), dtype=int)
+    steps = run["step"].to_numpy() if "step" in run else np.arange(len(run))
+    actions = run["action"].to_numpy() if "action" in run else None
+
+    trail = LineCollection([], linewidths=1.5, zorder=3)
+    ax.add_collection(trail)
+    (old_hits,) = ax.plot([], [], "x", color=_HIT_COLOUR, alpha=0.35, ms=5, zorder=3)
+    body = Polygon(np.zeros((4, 2)), closed=True, zorder=5, ec="black", lw=0.8)
+    ax.add_patch(body)
+    (front_edge,) = ax.plot([], [], lw=3, zorder=6, solid_capstyle="butt")
+    (rear_edge,) = ax.plot([], [], lw=3, zorder=6, solid_capstyle="butt")
+    label = ax.set_title("", fontsize=9, family="monospace")
+
+    writer = PillowWriter(fps=fps)
+    with writer.saving(fig, os.fspath(path), dpi):
+        for i in range(0, len(run), every):
+            lo = max(0, i - tail)
+            segments = np.stack([xy[lo:i], xy[lo + 1 : i + 1]], axis=1)
+            same = episode[lo:i] == episode[lo + 1 : i + 1]
+            fade = np.linspace(0.05, 0.9, len(segments))[same]
+            trail.set_segments(list(segments[same]))
+            trail.set_color([(0.12, 0.16, 0.27, a) for a in fade])
+            past = hit[: i + 1]
+            old_hits.set_data(xy[: i + 1][past, 0], xy[: i + 1][past, 1])
+            corners = _rectangle(xy[i], heading[i], _CAR_LENGTH, _CAR_WIDTH)
+            body.set_xy(corners)
+            body.set_facecolor(_HIT_COLOUR if hit[i] else "#f2c94c")
+            front_edge.set_data(corners[[0, 1], 0], corners[[0, 1], 1])
+            front_edge.set_color(_HIT_COLOUR if front[i] else "black")
+            rear_edge.set_data(corners[[2, 3], 0], corners[[2, 3], 1])
+            rear_edge.set_color(_HIT_COLOUR if rear[i] else "0.4")
+            act = f"  {ACTION_NAMES[int(actions[i])]}" if actions is not None else ""
+            label.set_text(f"step {int(steps[i]):>5}{act}{'  HIT' if hit[i] else ''}")
+            writer.grab_frame()
+    return Path(path)
+
+
+def _broken_path(run: pd.DataFrame) -> tuple[FloatArray, FloatArray]:
+    """x and y with a NaN wherever ``episode`` changes, so the line does not jump."""
+    x = run["x"].to_numpy(dtype=np.float64)
+    y = run["y"].to_numpy(dtype=np.float64)
+    if "episode" not in run or len(run) < 2:
+        return x, y
+    cuts = np.flatnonzero(np.diff(run["episode"].to_numpy()) != 0) + 1
+    return np.insert(x, cuts, np.nan), np.insert(y, cuts, np.nan)
