@@ -316,7 +316,10 @@ def _document(
         _md(tuned_claims(m)),
     ]
     parts.append(
-        "## Commands\n\n```\nrrl reproduce --full --seeds 20 --steps 2000   # this file\n"
+        "## Commands\n\n```\n"
+        "pip install '.[sb3]'                            # torch, for the DQN and PPO rows\n"
+        "rrl reproduce --full --seeds 20 --steps 2000   # this file (runs in runs/results)\n"
+        "python benches/predictor_speed.py              # how fast P learns, per preset\n"
         "python benches/baselines.py   # benches/results/baselines.json\n"
         "python benches/ablations.py   # benches/results/ablations_controllers.json\n```"
     )
