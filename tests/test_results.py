@@ -28,6 +28,7 @@ def test_the_document_has_every_section_and_figure(written: Path) -> None:
         "## The paper's claims",
         "## Learning curves",
         "## Figure 5 across seeds (`paper`, policy 3B)",
+        "## The learned feature detectors of one run",
         "## Every shipped arena",
         "## What makes it rapid: ablations",
         "## Sensitivity: learning parameters and geometry",

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import claims, methods, study, study_plots
+from . import _rrl, claims, methods, plots, study, study_plots
 from .results_tables import (
     EXPERIMENTS,
     MAIN_VARIANT,
@@ -57,7 +57,9 @@ def write_results(
     fig5 = {
         p: claims.figure5_table(_run_dirs(frame, vs, "collision", p)) for p in study.PRESET_NAMES
     }
-    text = _document(m, mm, fig5, figures, seeds, steps)
+    first = _rrl.Network.load(_run_dirs(frame, vs, "collision", "paper")[0] / "network.rrl")
+    detectors = plots.feature_table_markdown(plots.feature_table(first.state()))
+    text = _document(m, mm, fig5, detectors, figures, seeds, steps)
     doc.write_text(text)
     return doc
 
@@ -77,8 +79,6 @@ def _run_dirs(frame: pd.DataFrame, vs: list[study.Variant], exp: str, preset: st
 def _figures(
     m: pd.DataFrame, mm: pd.DataFrame, frame: pd.DataFrame, vs: list[study.Variant], figs: Path
 ) -> dict[str, str]:
-    from . import plots
-
     out: dict[str, str] = {}
     for exp in EXPERIMENTS:
         parts = []
@@ -113,6 +113,7 @@ def _document(
     m: pd.DataFrame,
     mm: pd.DataFrame,
     fig5: dict[str, pd.DataFrame],
+    detectors: str,
     figures: dict[str, str],
     seeds: int,
     steps: int,
@@ -162,6 +163,12 @@ def _document(
             "(forward or reverse).",
             _md(fig5[p]),
         ]
+    parts += [
+        "## The learned feature detectors of one run (`paper`, policy 3B, seed 0)",
+        "The five most used detectors (ranked by R̄), the inputs each responds to and "
+        "the actions it votes for, laid out like the paper's Figure 5.",
+        detectors,
+    ]
     parts += ["## Every shipped arena", _md(group_table(m, mm, "arena"))]
     parts += ["## What makes it rapid: ablations", _md(group_table(m, mm, "ablation"))]
     parts += ["## Sensitivity: learning parameters and geometry", _md(sensitivity_table(m))]
