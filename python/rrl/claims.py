@@ -71,7 +71,11 @@ def _departure(d: pd.DataFrame, _: pd.DataFrame) -> tuple[str, bool | None]:
 
 
 def _rise(d: pd.DataFrame, _: pd.DataFrame) -> tuple[str, bool | None]:
-    start, early, level = (analysis.iqm(d[f"reward@{t}"]) for t in (100, 300, 2000))
+    """Steps 200-300 against steps 0-100 and the level of the last 200 steps."""
+    start, early = (analysis.iqm(d[f"reward@{t}"]) for t in (100, 300))
+    level = analysis.iqm(d["final_reward"])
+    if np.isnan(early):
+        return "not measured (runs shorter than 300 steps)", None
     gain = level - start
     if gain <= 0.05:
         return f"no gain to speak of ({start:+.2f} -> {level:+.2f})", False

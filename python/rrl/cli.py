@@ -150,7 +150,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         return 0
     from .reproduce import reproduce
 
-    report = reproduce(Path(args.out), seeds=args.seeds or 10, steps=args.steps)
+    report = reproduce(
+        Path(args.out), seeds=args.seeds or 10, steps=args.steps, preset=args.preset or "paper"
+    )
     print(f"wrote {report}")
     return 0
 
@@ -226,6 +228,7 @@ def parser() -> argparse.ArgumentParser:
     )
     rp.add_argument("--runs", default="runs/results", help="--full: run folders (runs/results)")
     rp.add_argument("--workers", type=int, help="--full: processes (default: every core)")
+    rp.add_argument("--preset", help="without --full: the preset to run (paper)")
     rp.set_defaults(func=_cmd_reproduce)
 
     d = sub.add_parser(

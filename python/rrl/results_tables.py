@@ -68,11 +68,32 @@ def claims_table(m: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def curves_table(m: pd.DataFrame) -> pd.DataFrame:
+def preset_claims(m: pd.DataFrame, preset: str) -> pd.DataFrame:
+    """Each of the paper's claims on one preset's runs, with its verdict and rule."""
+    every = m[(m["group"] == "reproduction") & (m["preset"] == preset)]
+    rows = []
+    for c in claims.CLAIMS:
+        exp = "collision" if c.experiment == "1" else "exploration"
+        ours, ok = c.measure(_main_runs(m, exp, preset), every)
+        verdict = "—" if ok is None else ("yes" if ok else "**no**")
+        rows.append(
+            {
+                "experiment": c.experiment,
+                "claim": c.claim,
+                "paper": c.paper,
+                "ours": ours,
+                "matched": verdict,
+                "rule": c.rule,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def curves_table(m: pd.DataFrame, presets: tuple[str, ...] = study.PRESET_NAMES) -> pd.DataFrame:
     """IQM [95% CI] of the reward and hit rate over the 100 steps ending at each checkpoint."""
     rows = []
     for exp in EXPERIMENTS:
-        for p in study.PRESET_NAMES:
+        for p in presets:
             d = _main_runs(m, exp, p)
             for col, pct in (("reward", False), ("hit", True)):
                 row = {"experiment": exp, "preset": p, "measure": col}
