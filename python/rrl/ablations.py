@@ -22,14 +22,13 @@ predictor's TD rule (B.5), and ``W'`` is a per-state action preference learned b
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
 from . import _rrl
-from .baselines import _state
+from .baselines import COLUMNS, _row, _state
 from .runs import world_seed
 
 __all__ = [
@@ -40,15 +39,6 @@ __all__ = [
     "localist",
     "localist_network",
 ]
-
-COLUMNS = ("step", "reward", "action", "hit", "bumper_front", "bumper_rear", "x", "y", "heading")
-"""The metrics every controller here reports (those of ``rrl.baselines.q_learning``)."""
-
-
-def _row(t: int, r: float, a: int, out: _rrl.StepOutcome) -> list[Any]:
-    x, y, heading = out.pose
-    return [t, r, a, out.hit, out.bumper_front, out.bumper_rear, x, y, heading]
-
 
 # --- localist: rrl's rule, one feature per discretised state -------------------------
 
