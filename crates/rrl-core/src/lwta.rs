@@ -50,12 +50,37 @@ fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     p[..r].fill(0.0);
     p[r..r + n].copy_from_slice(x);
     p[r + n..].fill(0.0);
-    out.copy_from_slice(&p[..n]);
-    for shift in 1..=2 * r {
-        for (o, &v) in out.iter_mut().zip(&p[shift..shift + n]) {
-            *o = o.max(v);
+    // Blocks of LANES outputs kept in registers over all 2r+1 shifts: one store per
+    // output instead of one per shift.
+    let (blocks, tail) = out.as_chunks_mut::<LANES>();
+    for (b, o) in blocks.iter_mut().enumerate() {
+        let j0 = b * LANES;
+        let mut acc: [f32; LANES] = p[j0..j0 + LANES].try_into().unwrap();
+        for shift in 1..=2 * r {
+            let row: &[f32; LANES] = p[j0 + shift..j0 + shift + LANES].try_into().unwrap();
+            for (a, &v) in acc.iter_mut().zip(row) {
+                *a = larger(*a, v);
+            }
         }
+        *o = acc;
     }
+    let j0 = n - tail.len();
+    for (j, o) in tail.iter_mut().enumerate() {
+        *o = p[j0 + j..=j0 + j + 2 * r]
+            .iter()
+            .fold(0.0, |a, &v| larger(a, v));
+    }
+}
+
+/// Outputs per block of [`shifted_max`].
+const LANES: usize = 16;
+
+/// `max(a, b)` for finite inputs, as one compare-and-select (`f32::max` also handles
+/// NaN, which costs extra instructions; no NaN reaches the competition). Which of two
+/// equal values (0 and -0) it returns does not matter: eq. 2-3 only compare the result.
+#[inline(always)]
+fn larger(a: f32, b: f32) -> f32 {
+    if b > a { b } else { a }
 }
 
 #[inline(always)]
@@ -139,12 +164,46 @@ pub(crate) fn contrast(
 #[inline(always)]
 pub(crate) fn active(g: &[f32], out: &mut [u32]) -> usize {
     let mut n = 0;
-    for (j, &gj) in g.iter().enumerate() {
-        out[n] = j as u32;
+    // Eight at a time: a bit mask of the non-zero entries, then the indices its set
+    // bits stand for, from a table (eight are written; `n` advances by the count).
+    let (blocks, tail) = g.as_chunks::<8>();
+    for (b, c) in blocks.iter().enumerate() {
+        let mut mask = 0usize;
+        for (l, &x) in c.iter().enumerate() {
+            mask |= usize::from(x != 0.0) << l;
+        }
+        let base = (b * 8) as u32;
+        // n ≤ 8b, so n + 8 ≤ g.len() ≤ out.len().
+        let dst: &mut [u32; 8] = (&mut out[n..n + 8]).try_into().unwrap();
+        for (d, &i) in dst.iter_mut().zip(&SET_BITS[mask]) {
+            *d = base + u32::from(i);
+        }
+        n += mask.count_ones() as usize;
+    }
+    for (j, &gj) in tail.iter().enumerate() {
+        out[n] = (g.len() - tail.len() + j) as u32;
         n += usize::from(gj != 0.0);
     }
     n
 }
+
+/// `SET_BITS[m]`: the positions of the set bits of the byte `m`, ascending, padded.
+static SET_BITS: [[u8; 8]; 256] = {
+    let mut t = [[0u8; 8]; 256];
+    let mut m = 0;
+    while m < 256 {
+        let (mut k, mut bit) = (0, 0);
+        while bit < 8 {
+            if m & (1 << bit) != 0 {
+                t[m][k] = bit as u8;
+                k += 1;
+            }
+            bit += 1;
+        }
+        m += 1;
+    }
+    t
+};
 
 #[cfg(test)]
 mod tests {
@@ -174,6 +233,12 @@ mod tests {
         let mut out = [0u32; 5];
         let n = active(&[0.0, 0.3, 0.0, 0.1, 0.2], &mut out);
         assert_eq!(&out[..n], &[1, 3, 4]);
+        let g: alloc::vec::Vec<f32> = (0..53).map(|i| ((i * 7919) % 3) as f32).collect();
+        let mut out = [0u32; 53];
+        let n = active(&g, &mut out);
+        let naive: alloc::vec::Vec<u32> =
+            (0..53).filter(|&j| g[j] != 0.0).map(|j| j as u32).collect();
+        assert_eq!(&out[..n], &naive[..]);
     }
 
     #[test]

@@ -31,7 +31,7 @@ impl Network {
         // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
         projection::net_input(&st.w_in, inputs, &mut sc.z);
         self.rng.add_symmetric(c.noise_f, &mut sc.z, &mut sc.bits);
-        if sc.z.iter().any(|z| !z.is_finite()) {
+        if !all_finite(&sc.z) {
             return Err(Error::NumericalOverflow { quantity: "z" });
         }
         // 2-3. Sliding threshold (A.2) and non-linearity (A.1).
@@ -83,7 +83,7 @@ impl Network {
             // diverging predictor is refused before any state changes.
             predictor::learn_into(&st.pred_w, &st.pred_trace, c.mu, r, &mut sc.pred_w_new);
             p_after = predictor::predict(&sc.g_new, &sc.pred_w_new, act);
-            if !p_after.is_finite() || sc.pred_w_new.iter().any(|w| !w.is_finite()) {
+            if !p_after.is_finite() || !all_finite(&sc.pred_w_new) {
                 return Err(Error::NumericalOverflow {
                     quantity: "prediction",
                 });
@@ -182,4 +182,11 @@ fn argmax(a: &[f32]) -> usize {
         }
     }
     best
+}
+
+/// Whether every entry is finite, without an early exit (the loop vectorises; the
+/// answer is nearly always yes, so stopping early saves nothing).
+#[inline(always)]
+fn all_finite(x: &[f32]) -> bool {
+    x.iter().fold(true, |ok, v| ok & v.is_finite())
 }
