@@ -29,6 +29,7 @@
 extern crate alloc;
 
 mod activation;
+mod blocks;
 #[cfg(feature = "checkpoint")]
 pub mod checkpoint;
 pub mod coding;

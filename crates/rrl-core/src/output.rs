@@ -12,19 +12,19 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::blocks::{Blocked, L, load};
 use crate::eligibility::flush;
 use crate::projection::{self, LearnScratch};
 
 /// W'ᵀ, e'ᵀ and the mask, `[n_act, n_feat]`.
 #[derive(Debug, Clone)]
 pub(crate) struct Output {
-    /// W'ᵀ: `w[k * n_feat + j]` is W'_jk.
-    w: Vec<f32>,
+    /// W'ᵀ: entry `(k, j)` is W'_jk.
+    w: Blocked,
     /// e'ᵀ (eq. 15).
-    e: Vec<f32>,
-    /// The mask, transposed (for eq. 13's reset of a row summing to 0).
+    e: Blocked,
+    /// The mask, transposed, `[n_act, n_feat]` (for eq. 13's reset of a row summing to 0).
     mask: Vec<bool>,
-    n_feat: usize,
 }
 
 /// `dst[c * rows + r] = src[r * cols + c]`.
@@ -41,42 +41,63 @@ impl Output {
     pub(crate) fn from_dense(w: &[f32], e: &[f32], mask: &[bool], n_feat: usize) -> Self {
         let n_act = w.len() / n_feat.max(1);
         let mut out = Self {
-            w: vec![0.0; w.len()],
-            e: vec![0.0; e.len()],
+            w: Blocked::from_columns(w, n_act, n_feat),
+            e: Blocked::from_columns(e, n_act, n_feat),
             mask: vec![false; mask.len()],
-            n_feat,
         };
-        transpose(w, n_feat, n_act, &mut out.w);
-        transpose(e, n_feat, n_act, &mut out.e);
         transpose(mask, n_feat, n_act, &mut out.mask);
         out
     }
 
     /// Write W' and e' back in SPEC 1.1's feature-major layout.
     pub(crate) fn to_dense(&self, w: &mut [f32], e: &mut [f32]) {
-        let n_act = self.w.len() / self.n_feat.max(1);
-        transpose(&self.w, n_act, self.n_feat, w);
-        transpose(&self.e, n_act, self.n_feat, e);
+        self.w.to_columns(w);
+        self.e.to_columns(e);
     }
 
     /// `reset_traces`: e' = 0.
     pub(crate) fn reset_traces(&mut self) {
-        self.e.fill(0.0);
+        self.e.fill_zero();
     }
 
     /// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
     /// active features `act` (silent ones, G_j = 0, add exactly nothing).
+    ///
+    /// The sums are held in registers for up to 8 actions (the paper has 6).
     #[inline(always)]
     pub(crate) fn votes(&self, g: &[f32], act: &[u32], a: &mut [f32]) {
-        let n = self.n_feat;
-        a.fill(0.0);
+        match a.len() {
+            1 => self.votes_k::<1>(g, act, a),
+            2 => self.votes_k::<2>(g, act, a),
+            3 => self.votes_k::<3>(g, act, a),
+            4 => self.votes_k::<4>(g, act, a),
+            5 => self.votes_k::<5>(g, act, a),
+            6 => self.votes_k::<6>(g, act, a),
+            7 => self.votes_k::<7>(g, act, a),
+            8 => self.votes_k::<8>(g, act, a),
+            _ => {
+                a.fill(0.0);
+                for &j in act {
+                    let j = j as usize;
+                    for (k, ak) in a.iter_mut().enumerate() {
+                        *ak += self.w.at(k, j) * g[j];
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn votes_k<const K: usize>(&self, g: &[f32], act: &[u32], a: &mut [f32]) {
+        let mut acc = [0.0f32; K];
         for &j in act {
             let j = j as usize;
             let gj = g[j];
-            for (k, ak) in a.iter_mut().enumerate() {
-                *ak += self.w[k * n + j] * gj;
+            for (k, ak) in acc.iter_mut().enumerate() {
+                *ak += self.w.at(k, j) * gj;
             }
         }
+        a.copy_from_slice(&acc);
     }
 
     /// Eq. 25 then eq. 13: `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row of
@@ -93,21 +114,20 @@ impl Output {
     /// the others, where the second term is exactly 0.
     #[inline(always)]
     pub(crate) fn trace(&mut self, g: &[f32], action: usize, kappa: f32) {
-        let n = self.n_feat;
         let one_minus = 1.0 - kappa;
-        for (k, (e_row, w_row)) in self
-            .e
-            .chunks_exact_mut(n)
-            .zip(self.w.chunks_exact(n))
-            .enumerate()
-        {
-            if k == action {
-                for ((e, &w), &gj) in e_row.iter_mut().zip(w_row).zip(g) {
-                    *e = flush(kappa * *e + one_minus * gj * w);
-                }
-            } else {
-                for e in e_row.iter_mut() {
-                    *e = flush(kappa * *e);
+        for b in 0..self.e.nb() {
+            let gb: [f32; L] = load(g, b);
+            for k in 0..self.e.rows() {
+                let e = self.e.block_mut(k, b);
+                if k == action {
+                    let w = self.w.block(k, b);
+                    for l in 0..L {
+                        e[l] = flush(kappa * e[l] + one_minus * gb[l] * w[l]);
+                    }
+                } else {
+                    for el in e.iter_mut() {
+                        *el = flush(kappa * *el);
+                    }
                 }
             }
         }

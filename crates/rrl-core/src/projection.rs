@@ -2,11 +2,12 @@
 //! initialisation (eq. 6-7), W's forward product (eq. 1), and the normalised Hebbian
 //! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
 //!
-//! Storage is dense and masked: W is `[n_in, n_feat]` row-major (W' is kept
-//! transposed, `[n_act, n_feat]`, by `output`), with zeros off the mask. Every loop runs along the
-//! contiguous feature axis of W, so it vectorises without reordering any sum (each
-//! `Z_j` and each column sum is accumulated in input order, as a scalar loop would),
-//! which keeps results bit-identical across builds.
+//! Storage is dense and masked: W is `[n_in, n_feat]` (W' is kept transposed,
+//! `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned blocks of 16
+//! features (`blocks`). Every pass runs a group of blocks at a time down the rows, so
+//! it vectorises without reordering any sum (each `Z_j` and each column sum is
+//! accumulated in input order, as a scalar loop would), which keeps results
+//! bit-identical across builds.
 //!
 //! Normalisation (eq. 12-13) multiplies by the reciprocal of the sum: one division per
 //! column instead of one per synapse, within 1 ulp of a division; a weight that falls
@@ -16,6 +17,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::blocks::{Blocked, L, load, store};
 use crate::eligibility::flush;
 use crate::rng::NoiseRng;
 
@@ -83,40 +85,23 @@ pub(crate) fn uniform_on_mask(
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
 ///
-/// Columns are taken [`BLOCK`] at a time with their sums held in registers across the
-/// inputs. An input of 0 is skipped: its terms `W_ij·0` are ±0, and adding ±0 leaves
-/// every partial sum unchanged (a sum that starts at +0 is never -0), so the result is
-/// the same.
+/// The sums of a block are held in registers across the inputs. An input of 0 is
+/// skipped: its terms `W_ij·0` are ±0, and adding ±0 leaves every partial sum
+/// unchanged (a sum that starts at +0 is never -0), so the result is the same.
 #[inline(always)]
-pub(crate) fn net_input(w_in: &[f32], inputs: &[f32], z: &mut [f32]) {
-    let n = z.len();
-    let mut j0 = 0;
-    while j0 + BLOCK <= n {
-        let mut acc = [0.0f32; BLOCK];
-        for (i, &x) in inputs.iter().enumerate() {
+pub(crate) fn net_input(w: &Blocked, inputs: &[f32], z: &mut [f32]) {
+    for b in 0..w.nb() {
+        let mut acc = [0.0f32; L];
+        for (w_b, &x) in w.column(b).zip(inputs) {
             if x != 0.0 {
-                let row: &[f32; BLOCK] = w_in[i * n + j0..][..BLOCK].try_into().unwrap();
-                for (a, &w) in acc.iter_mut().zip(row) {
-                    *a += w * x;
+                for (a, &wij) in acc.iter_mut().zip(w_b) {
+                    *a += wij * x;
                 }
             }
         }
-        z[j0..j0 + BLOCK].copy_from_slice(&acc);
-        j0 += BLOCK;
-    }
-    let tail = &mut z[j0..];
-    tail.fill(0.0);
-    for (i, &x) in inputs.iter().enumerate() {
-        if x != 0.0 {
-            for (zj, &w) in tail.iter_mut().zip(&w_in[i * n + j0..(i + 1) * n]) {
-                *zj += w * x;
-            }
-        }
+        store(z, b, &acc);
     }
 }
-
-/// Columns per block of [`net_input`]: 4 AVX-512 registers of sums.
-const BLOCK: usize = 64;
 
 /// Per-feature scratch of [`learn_in`].
 #[derive(Debug, Clone)]
@@ -160,7 +145,7 @@ const SUBNORMAL: f32 = f32::MIN_POSITIVE;
 /// (see `flush`), and adding less than 2^-126 to a weight of 2^-100 or more rounds back
 /// to it, while a product added to 0 stays below the flush level. Masking the factor
 /// before the multiply keeps subnormals (slow on x86) out of the loop without
-/// changing any result.
+/// changing any result. (A padding lane has `cut = 0` and `e = 0`, and stays 0.)
 #[inline(always)]
 fn significant(e: f32, cut: f32) -> f32 {
     if e.abs() < cut { 0.0 } else { e }
@@ -176,25 +161,26 @@ fn significant(e: f32, cut: f32) -> f32 {
 /// [`normalize_in`] must be used, and it resets those columns to `1/b_j` on the mask.
 #[inline(always)]
 pub(crate) fn learn_in(
-    w: &mut [f32],
-    e: &[f32],
+    w: &mut Blocked,
+    e: &Blocked,
     m: &[f32],
     alpha_r: f32,
     sc: &mut LearnScratch,
 ) -> bool {
-    let n = sc.colsum.len();
     sc.prepare(m, alpha_r);
-    let (rate, cut, sum) = (&sc.rate[..n], &sc.cut[..n], &mut sc.colsum[..n]);
-    sum.fill(0.0);
-    for (w_row, e_row) in w.chunks_exact_mut(n).zip(e.chunks_exact(n)) {
-        let (w_row, e_row) = (&mut w_row[..n], &e_row[..n]);
-        for j in 0..n {
-            let wij = (w_row[j] + rate[j] * significant(e_row[j], cut[j])).max(0.0); // eq. 24
-            w_row[j] = wij;
-            sum[j] += wij;
+    for b in 0..w.nb() {
+        let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
+        let mut s = [0.0f32; L];
+        for (w_b, e_b) in w.column_mut(b).zip(e.column(b)) {
+            for l in 0..L {
+                let wij = (w_b[l] + rate[l] * significant(e_b[l], cut[l])).max(0.0); // eq. 24
+                w_b[l] = wij;
+                s[l] += wij;
+            }
         }
+        store(&mut sc.colsum, b, &s);
     }
-    invert(sum)
+    invert(&mut sc.colsum)
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
@@ -209,29 +195,31 @@ fn invert(sums: &mut [f32]) -> bool {
 }
 
 /// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and a
-/// column whose sum was 0 reset to `1/b_j` on its mask.
+/// column whose sum was 0 reset to `1/b_j` on its mask (`mask` is `[rows, cols]`).
 #[inline(always)]
-pub(crate) fn normalize_in(w: &mut [f32], mask: &[bool], fan: &[u32], sc: &LearnScratch) {
-    let n = sc.colsum.len();
-    let inv = &sc.colsum[..n];
-    for w_row in w.chunks_exact_mut(n) {
-        let w_row = &mut w_row[..n];
-        for j in 0..n {
-            w_row[j] = flush(w_row[j] * inv[j]);
+pub(crate) fn normalize_in(w: &mut Blocked, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
+    let inv = &sc.colsum;
+    for b in 0..w.nb() {
+        let inv_b = load(inv, b);
+        for w_b in w.column_mut(b) {
+            for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
+                *wij = flush(*wij * v);
+            }
         }
     }
     if inv.contains(&0.0) {
-        reset_empty(w, mask, fan, inv, n);
+        reset_empty(w, mask, fan, inv);
     }
 }
 
 /// A column of W whose sum was 0 (its inverse was stored as 0) gets `1/b_j` on its mask.
 #[cold]
-fn reset_empty(w: &mut [f32], mask: &[bool], fan: &[u32], inv: &[f32], n_feat: usize) {
-    for (w_row, m_row) in w.chunks_exact_mut(n_feat).zip(mask.chunks_exact(n_feat)) {
-        for (((wij, &on), &s), &b) in w_row.iter_mut().zip(m_row).zip(inv).zip(fan) {
-            if s == 0.0 && on {
-                *wij = 1.0 / b as f32;
+fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
+    let cols = w.cols();
+    for r in 0..w.rows() {
+        for (c, (&s, &b)) in inv.iter().zip(fan).enumerate() {
+            if s == 0.0 && mask[r * cols + c] {
+                *w.at_mut(r, c) = 1.0 / b as f32;
             }
         }
     }

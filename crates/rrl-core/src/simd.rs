@@ -28,8 +28,42 @@ pub(crate) enum Kernel {
 }
 
 impl Kernel {
-    /// The widest kernel this CPU (with `std`) or this build (without) supports.
+    /// The kernel to run: the widest this CPU (with `std`) or this build (without)
+    /// supports, or, with `std`, a narrower one named by the environment variable
+    /// `RRL_KERNEL` (`portable`, `avx2`, `avx512`; for benchmarks and bug reports). A
+    /// kernel wider than the CPU supports is never chosen, whatever the variable says.
     pub(crate) fn detect() -> Self {
+        let widest = Self::widest();
+        #[cfg(feature = "std")]
+        if let Some(name) = std::env::var_os("RRL_KERNEL") {
+            let asked = match name.to_str() {
+                Some("portable") => Some(Kernel::Portable),
+                #[cfg(target_arch = "x86_64")]
+                Some("avx2") => Some(Kernel::Avx2),
+                #[cfg(target_arch = "x86_64")]
+                Some("avx512") => Some(Kernel::Avx512),
+                _ => None,
+            };
+            if let Some(k) = asked.filter(|k| k.width() <= widest.width()) {
+                return k;
+            }
+        }
+        widest
+    }
+
+    /// Lanes of `f32` per vector register.
+    fn width(self) -> usize {
+        match self {
+            Kernel::Portable => 4,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => 8,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => 16,
+        }
+    }
+
+    /// The widest kernel this CPU (with `std`) or this build (without) supports.
+    fn widest() -> Self {
         #[cfg(all(target_arch = "x86_64", feature = "std"))]
         {
             if std::is_x86_feature_detected!("avx512f")
@@ -65,7 +99,7 @@ impl Kernel {
     pub(crate) fn available() -> alloc::vec::Vec<Kernel> {
         let mut all = alloc::vec![Kernel::Portable];
         #[cfg(target_arch = "x86_64")]
-        match Kernel::detect() {
+        match Kernel::widest() {
             Kernel::Avx512 => all.extend([Kernel::Avx2, Kernel::Avx512]),
             Kernel::Avx2 => all.push(Kernel::Avx2),
             Kernel::Portable => {}

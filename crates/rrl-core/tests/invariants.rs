@@ -2,7 +2,7 @@
 //! parameters, inputs and rewards.
 
 use proptest::prelude::*;
-use rrl_core::{Network, NetworkConfig, SUM_TOLERANCE};
+use rrl_core::{Error, Network, NetworkConfig, SUM_TOLERANCE};
 
 fn config() -> impl Strategy<Value = NetworkConfig> {
     (1usize..12, 1usize..40, 1usize..8, 0usize..6, 0usize..4)
@@ -107,7 +107,17 @@ proptest! {
         let mut net = Network::new(c, seed).unwrap();
         check(&net)?;
         for (t, (x, r, reset)) in data.iter().enumerate() {
-            let report = net.step(&x[..c.n_inputs], Some(*r)).unwrap();
+            let before = net.state().clone();
+            let report = match net.step(&x[..c.n_inputs], Some(*r)) {
+                Ok(report) => report,
+                // A diverging predictor (large μ and υ) is refused, and nothing changes.
+                Err(Error::NumericalOverflow { .. }) => {
+                    prop_assert_eq!(net.state(), &before);
+                    check(&net)?;
+                    break;
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("step {t}: {e}"))),
+            };
             prop_assert!(report.action < c.n_actions);
             prop_assert!(report.g.iter().all(|&g| g >= 0.0));
             prop_assert!(report.winners.iter().zip(report.f).all(|(&w, &f)| !w || f > 0.0));

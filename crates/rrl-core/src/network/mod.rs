@@ -8,6 +8,7 @@ use buffers::Scratch;
 pub use buffers::StepReport;
 use step::StepBody;
 
+use crate::blocks::Blocked;
 use crate::output::Output;
 use crate::projection;
 use crate::rng::NoiseRng;
@@ -18,9 +19,12 @@ use crate::{Error, MAX_INPUT, MAX_REWARD, NetworkConfig, NetworkState};
 /// The learning controller: configuration, state, generator and step buffers.
 pub struct Network {
     config: NetworkConfig,
-    /// SPEC 1.1's state; its `w_out` and `elig_out` are written back from `output`
-    /// when the state is read.
+    /// SPEC 1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
+    /// back from `w_in`, `elig_in` and `output` when the state is read.
     view: StateView,
+    /// W and e as the step keeps them (aligned blocks of 16 features, `blocks`).
+    w_in: Blocked,
+    elig_in: Blocked,
     /// W' and e' as the step keeps them (action-major).
     output: Output,
     rng: NoiseRng,
@@ -72,7 +76,10 @@ impl Network {
             &state.mask_out,
             config.n_features,
         );
+        let (n_in, n_feat) = (config.n_inputs, config.n_features);
         Self {
+            w_in: Blocked::from_rows(&state.w_in, n_in, n_feat),
+            elig_in: Blocked::from_rows(&state.elig_in, n_in, n_feat),
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
@@ -103,9 +110,12 @@ impl Network {
 
     /// The state, under SPEC 1.1's names.
     pub fn state(&self) -> &NetworkState {
-        let output = &self.output;
-        self.view
-            .get(|s| output.to_dense(&mut s.w_out, &mut s.elig_out))
+        let (output, w_in, elig_in) = (&self.output, &self.w_in, &self.elig_in);
+        self.view.get(|s| {
+            w_in.to_rows(&mut s.w_in);
+            elig_in.to_rows(&mut s.elig_in);
+            output.to_dense(&mut s.w_out, &mut s.elig_out);
+        })
     }
 
     /// Replace the state after checking its shapes and invariants; on error nothing changes.
@@ -118,6 +128,9 @@ impl Network {
             &state.mask_out,
             self.config.n_features,
         );
+        let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
+        self.w_in = Blocked::from_rows(&state.w_in, n_in, n_feat);
+        self.elig_in = Blocked::from_rows(&state.elig_in, n_in, n_feat);
         self.view = StateView::new(state);
         self.reported = false; // the last report described the old state
         Ok(())
@@ -140,8 +153,9 @@ impl Network {
 
     /// Start a new episode (SPEC 1.2, `reset_traces`).
     pub fn reset_traces(&mut self) {
-        // Both layouts of e' become 0, so the dense one stays as current as it was.
+        // Both layouts of e and e' become 0, so the dense ones stay as current as they were.
         self.view.get_mut_fresh().reset_traces();
+        self.elig_in.fill_zero();
         self.output.reset_traces();
         self.scratch.n_active_prev = 0;
     }
@@ -222,6 +236,8 @@ impl Clone for Network {
         Self {
             config: self.config,
             view: StateView::new(self.state().clone()),
+            w_in: self.w_in.clone(),
+            elig_in: self.elig_in.clone(),
             output: self.output.clone(),
             rng: self.rng.clone(),
             kappa: self.kappa,

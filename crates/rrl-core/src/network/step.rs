@@ -21,7 +21,8 @@ impl Network {
         let c = self.config;
         let sc = &mut self.scratch;
         // `act` changes no state, so the dense copies stay current; a step's do not.
-        // The step never reads `st.w_out` / `st.elig_out` (they may be stale).
+        // The step never reads `st.w_in`, `st.elig_in`, `st.w_out` or `st.elig_out`
+        // (they may be stale): it works on `self.w_in`, `self.elig_in`, `self.output`.
         let st = if learn {
             self.view.get_mut()
         } else {
@@ -29,7 +30,7 @@ impl Network {
         };
 
         // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
-        projection::net_input(&st.w_in, inputs, &mut sc.z);
+        projection::net_input(&self.w_in, inputs, &mut sc.z);
         self.rng.add_symmetric(c.noise_f, &mut sc.z, &mut sc.bits);
         if !all_finite(&sc.z) {
             return Err(Error::NumericalOverflow { quantity: "z" });
@@ -103,10 +104,10 @@ impl Network {
             // 7.4 Input weights (eq. 24, 12). The multiply by 1/s_j of eq. 12 is applied
             // in step 9's pass over W, fused with eq. 14 (W is not read in between).
             let m = &sc.modulation;
-            let empty_column =
-                projection::learn_in(&mut st.w_in, &st.elig_in, m, c.alpha * r, &mut sc.learn_in);
+            let (w_in, e_in) = (&mut self.w_in, &self.elig_in);
+            let empty_column = projection::learn_in(w_in, e_in, m, c.alpha * r, &mut sc.learn_in);
             if empty_column {
-                projection::normalize_in(&mut st.w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
+                projection::normalize_in(w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
             }
             pending_normalize = !empty_column;
             // 7.5 Output weights (eq. 25, 13).
@@ -131,15 +132,15 @@ impl Network {
         if pending_normalize {
             let inv = sc.learn_in.inverse();
             eligibility::normalize_and_trace_in(
-                &mut st.elig_in,
-                &mut st.w_in,
+                &mut self.elig_in,
+                &mut self.w_in,
                 inv,
                 inputs,
                 &sc.g_new,
                 self.kappa,
             );
         } else {
-            eligibility::trace_in(&mut st.elig_in, &st.w_in, inputs, &sc.g_new, self.kappa);
+            eligibility::trace_in(&mut self.elig_in, &self.w_in, inputs, &sc.g_new, self.kappa);
         }
         self.output.trace(&sc.g_new, action, self.kappa_out);
         // 10. Predictor trace (B.8).
