@@ -4,7 +4,8 @@
 //! `output`), so the dense arrays of [`NetworkState`] fall behind after a step.
 //! [`StateView::get`] writes them back the first time the state is read after a step:
 //! the step pays nothing for a state nobody reads, and `Network::state` still returns
-//! a plain `&NetworkState`.
+//! a plain `&NetworkState`. Until the first read they are not even allocated, so a
+//! network on a robot that never reads its state holds one copy of each matrix.
 //!
 //! The refresh happens behind a shared reference, so this module holds the crate's
 //! second piece of `unsafe` code: a cell that is filled at most once between two
@@ -43,6 +44,15 @@ impl StateView {
         Self {
             state: UnsafeCell::new(state),
             flag: AtomicU8::new(FRESH),
+        }
+    }
+
+    /// A view of a state whose dense arrays are stale (or empty) and must be written by
+    /// the first `get`.
+    pub(crate) fn stale(state: NetworkState) -> Self {
+        Self {
+            state: UnsafeCell::new(state),
+            flag: AtomicU8::new(STALE),
         }
     }
 

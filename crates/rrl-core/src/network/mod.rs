@@ -15,6 +15,7 @@ use crate::rng::NoiseRng;
 use crate::simd::Kernel;
 use crate::view::StateView;
 use crate::{Error, MAX_INPUT, MAX_REWARD, NetworkConfig, NetworkState};
+use alloc::vec::Vec;
 
 /// The learning controller: configuration, state, generator and step buffers.
 pub struct Network {
@@ -83,7 +84,7 @@ impl Network {
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
-            view: StateView::new(state),
+            view: StateView::stale(without_step_copies(state)),
             output,
             rng,
             r_internal: 0.0,
@@ -111,7 +112,12 @@ impl Network {
     /// The state, under SPEC 1.1's names.
     pub fn state(&self) -> &NetworkState {
         let (output, w_in, elig_in) = (&self.output, &self.w_in, &self.elig_in);
+        let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
         self.view.get(|s| {
+            s.w_in.resize(syn_in, 0.0);
+            s.elig_in.resize(syn_in, 0.0);
+            s.w_out.resize(syn_out, 0.0);
+            s.elig_out.resize(syn_out, 0.0);
             w_in.to_rows(&mut s.w_in);
             elig_in.to_rows(&mut s.elig_in);
             output.to_dense(&mut s.w_out, &mut s.elig_out);
@@ -131,7 +137,7 @@ impl Network {
         let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
         self.w_in = Blocked::from_rows(&state.w_in, n_in, n_feat);
         self.elig_in = Blocked::from_rows(&state.elig_in, n_in, n_feat);
-        self.view = StateView::new(state);
+        self.view = StateView::stale(without_step_copies(state));
         self.reported = false; // the last report described the old state
         Ok(())
     }
@@ -229,6 +235,20 @@ impl Network {
             None => Ok(()),
         }
     }
+}
+
+/// `state` without the dense W, e, W' and e' (the step keeps its own copies, and
+/// `Network::state` writes them back, allocating them on the first read).
+fn without_step_copies(mut state: NetworkState) -> NetworkState {
+    for v in [
+        &mut state.w_in,
+        &mut state.elig_in,
+        &mut state.w_out,
+        &mut state.elig_out,
+    ] {
+        *v = Vec::new();
+    }
+    state
 }
 
 impl Clone for Network {
