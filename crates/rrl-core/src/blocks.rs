@@ -81,6 +81,7 @@ impl Blocked {
     }
 
     /// Write back as a dense row-major `[rows, cols]` matrix.
+    #[cfg(test)]
     pub(crate) fn to_rows(&self, dst: &mut [f32]) {
         for r in 0..self.rows {
             for c in 0..self.cols {

@@ -10,8 +10,6 @@
 //! α·|R'|·2^-100 less than SPEC 1.2's formula would: far below f32 resolution of a
 //! weight of ordinary size. (A deliberate, documented departure; see DEVIATIONS.)
 
-use crate::blocks::{Blocked, L, load};
-
 /// Traces (e, e', W̿) smaller in magnitude than this are flushed to 0: 2^-100.
 pub const TRACE_FLOOR: f32 = 7.888_609e-31;
 
@@ -21,49 +19,19 @@ pub(crate) fn flush(x: f32) -> f32 {
     if x.abs() < TRACE_FLOOR { 0.0 } else { x }
 }
 
-/// Eq. 14: `e_ij ← κ·e_ij + (1-κ)·I_i·G_j·W_ij` (with the updated W).
-/// Evaluated as `κ·e + ((1-κ)·I_i)·G_j·W_ij`.
-#[inline(always)]
-pub(crate) fn trace_in(e: &mut Blocked, w: &Blocked, inputs: &[f32], g: &[f32], kappa: f32) {
-    for b in 0..w.nb() {
-        let g_b = load(g, b);
-        let rows = e.column_mut(b).zip(w.column(b));
-        for ((e_b, w_b), &x) in rows.zip(inputs) {
-            trace_block(e_b, w_b, (1.0 - kappa) * x, &g_b, kappa);
-        }
-    }
+/// What eq. 14 needs besides e and W: the step's inputs, its G and κ = exp(-1/τ).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Trace<'a> {
+    pub(crate) inputs: &'a [f32],
+    pub(crate) g: &'a [f32],
+    pub(crate) kappa: f32,
 }
 
-/// The second half of eq. 12 (`W_ij ← W_ij·(1/s_j)`, flushed) fused with eq. 14 in one
-/// pass over W and e: the same arithmetic as `projection::normalize_in` followed by
-/// [`trace_in`], for the usual case where no column of W summed to 0.
+/// Eq. 14 for one synapse: `e_ij ← κ·e_ij + (1-κ)·I_i·G_j·W_ij` (with the updated W),
+/// evaluated as `flush(κ·e + (c·G_j)·W_ij)` with `c = (1-κ)·I_i` computed once per row.
 #[inline(always)]
-pub(crate) fn normalize_and_trace_in(
-    e: &mut Blocked,
-    w: &mut Blocked,
-    inv: &[f32],
-    inputs: &[f32],
-    g: &[f32],
-    kappa: f32,
-) {
-    for b in 0..w.nb() {
-        let (g_b, inv_b) = (load(g, b), load(inv, b));
-        let rows = e.column_mut(b).zip(w.column_mut(b));
-        for ((e_b, w_b), &x) in rows.zip(inputs) {
-            for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
-                *wij = flush(*wij * v); // eq. 12
-            }
-            trace_block(e_b, w_b, (1.0 - kappa) * x, &g_b, kappa);
-        }
-    }
-}
-
-/// Eq. 14 on one block: `e ← flush(κ·e + (c·G_j)·W_ij)` with `c = (1-κ)·I_i`.
-#[inline(always)]
-fn trace_block(e: &mut [f32; L], w: &[f32; L], c: f32, g: &[f32; L], kappa: f32) {
-    for l in 0..L {
-        e[l] = flush(kappa * e[l] + c * g[l] * w[l]);
-    }
+pub(crate) fn trace(e: f32, c: f32, g: f32, w: f32, kappa: f32) -> f32 {
+    flush(kappa * e + c * g * w)
 }
 
 #[cfg(test)]
@@ -72,21 +40,14 @@ mod tests {
 
     #[test]
     fn one_step_by_hand() {
-        // 2 inputs × 2 features, κ = 0.5.
-        let mut e = Blocked::from_rows(&[0.2, 0.0, 0.0, 0.4], 2, 2);
-        let w = Blocked::from_rows(&[0.5, 1.0, 0.5, 0.0], 2, 2);
-        trace_in(&mut e, &w, &[1.0, 2.0], &[0.6, 0.0], 0.5);
-        // e00 = 0.1 + 0.5·1·0.6·0.5; e01 = 0 + 0; e10 = 0 + 0.5·2·0.6·0.5; e11 = 0.2
-        let mut back = [0.0; 4];
-        e.to_rows(&mut back);
-        assert_eq!(back, [0.1 + 0.15, 0.0, 0.3, 0.2]);
+        // κ = 0.5, I_i = 2, G_j = 0.6, W_ij = 0.5: 0.5·0.2 + (0.5·2)·0.6·0.5.
+        assert_eq!(trace(0.2, 0.5 * 2.0, 0.6, 0.5, 0.5), 0.1 + 0.3);
+        assert_eq!(trace(0.4, 0.5 * 2.0, 0.0, 0.5, 0.5), 0.2);
     }
 
     #[test]
     fn a_trace_decaying_below_the_floor_becomes_zero() {
-        let mut e = Blocked::from_rows(&[2.0 * TRACE_FLOOR], 1, 1);
-        trace_in(&mut e, &Blocked::zeros(1, 1), &[1.0], &[0.0], 0.367_879_4);
-        assert_eq!(e.at(0, 0), 0.0);
+        assert_eq!(trace(2.0 * TRACE_FLOOR, 0.5, 0.0, 1.0, 0.367_879_4), 0.0);
         assert_eq!(flush(-TRACE_FLOOR), -TRACE_FLOOR);
     }
 }

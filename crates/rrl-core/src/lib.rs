@@ -34,6 +34,7 @@ mod blocks;
 pub mod checkpoint;
 pub mod coding;
 mod config;
+mod deferred;
 mod eligibility;
 mod error;
 mod lwta;

@@ -105,7 +105,7 @@ impl Output {
     /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`projection`).
     #[inline(always)]
     pub(crate) fn learn(&mut self, m: &[f32], alpha_r: f32, fan: &[u32], sc: &mut LearnScratch) {
-        projection::learn_in(&mut self.w, &self.e, m, alpha_r, sc);
+        projection::learn_in(&mut self.w, &mut self.e, None, m, alpha_r, sc);
         projection::normalize_in(&mut self.w, &self.mask, fan, sc);
     }
 

@@ -18,7 +18,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, load, store};
-use crate::eligibility::flush;
+use crate::eligibility::{self, Trace, flush};
 use crate::rng::NoiseRng;
 
 /// A random mask of `rows × cols` where each entry is set with probability `p`, and
@@ -85,21 +85,39 @@ pub(crate) fn uniform_on_mask(
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
 ///
-/// The sums of a block are held in registers across the inputs. An input of 0 is
-/// skipped: its terms `W_ij·0` are ±0, and adding ±0 leaves every partial sum
-/// unchanged (a sum that starts at +0 is never -0), so the result is the same.
+/// With `inv`, the previous step's eq. 12 is applied first, in the same pass:
+/// `W_ij ← flush(W_ij·(1/s_j))` (`deferred`). The sums of a block are held in
+/// registers across the inputs. An input of 0 adds nothing: its terms `W_ij·0` are ±0,
+/// and adding ±0 leaves every partial sum unchanged (a sum that starts at +0 is never
+/// -0), so skipping them gives the same result.
 #[inline(always)]
-pub(crate) fn net_input(w: &Blocked, inputs: &[f32], z: &mut [f32]) {
+pub(crate) fn net_input(w: &mut Blocked, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
     for b in 0..w.nb() {
         let mut acc = [0.0f32; L];
-        for (w_b, &x) in w.column(b).zip(inputs) {
-            if x != 0.0 {
-                for (a, &wij) in acc.iter_mut().zip(w_b) {
-                    *a += wij * x;
+        if let Some(inv) = inv {
+            let inv = load(inv, b);
+            for (w_b, &x) in w.column_mut(b).zip(inputs) {
+                for (wij, &v) in w_b.iter_mut().zip(&inv) {
+                    *wij = flush(*wij * v); // eq. 12
                 }
+                add_row(&mut acc, w_b, x);
+            }
+        } else {
+            for (w_b, &x) in w.column(b).zip(inputs) {
+                add_row(&mut acc, w_b, x);
             }
         }
         store(z, b, &acc);
+    }
+}
+
+/// `acc += W_i·x` for one block of row i, skipped when `x = 0` (see [`net_input`]).
+#[inline(always)]
+fn add_row(acc: &mut [f32; L], w: &[f32; L], x: f32) {
+    if x != 0.0 {
+        for (a, &wij) in acc.iter_mut().zip(w) {
+            *a += wij * x;
+        }
     }
 }
 
@@ -155,24 +173,47 @@ fn significant(e: f32, cut: f32) -> f32 {
 /// then the column sums and their reciprocals, left in `sc.inverse()`. The product is
 /// evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
 ///
-/// The division itself (`W_ij · (1/s_j)`) is applied by [`normalize_in`], or fused with
-/// the eligibility pass that follows (`eligibility::normalize_and_trace_in`), which
-/// saves a pass over W. Returns whether some column summed to 0; then
-/// [`normalize_in`] must be used, and it resets those columns to `1/b_j` on the mask.
+/// With `trace`, the previous step's eq. 14 is applied to e first, in the same pass,
+/// with exactly the arithmetic it would have had in that step (`deferred`). The
+/// division by s_j is left to the next step's [`net_input`], or applied by
+/// [`normalize_in`] when some column summed to 0 (the return value), which also resets
+/// those columns to `1/b_j` on the mask.
 #[inline(always)]
 pub(crate) fn learn_in(
     w: &mut Blocked,
-    e: &Blocked,
+    e: &mut Blocked,
+    trace: Option<Trace<'_>>,
     m: &[f32],
     alpha_r: f32,
     sc: &mut LearnScratch,
 ) -> bool {
     sc.prepare(m, alpha_r);
+    match trace {
+        None => learn_k::<false>(w, e, None, sc),
+        t => learn_k::<true>(w, e, t, sc),
+    }
+    invert(&mut sc.colsum)
+}
+
+#[inline(always)]
+fn learn_k<const TRACE: bool>(
+    w: &mut Blocked,
+    e: &mut Blocked,
+    trace: Option<Trace<'_>>,
+    sc: &mut LearnScratch,
+) {
+    let (inputs, g, kappa): (&[f32], &[f32], f32) =
+        trace.map_or((&[], &[], 0.0), |t| (t.inputs, t.g, t.kappa));
     for b in 0..w.nb() {
         let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
+        let g = if TRACE { load(g, b) } else { [0.0; L] };
         let mut s = [0.0f32; L];
-        for (w_b, e_b) in w.column_mut(b).zip(e.column(b)) {
+        for (i, (w_b, e_b)) in w.column_mut(b).zip(e.column_mut(b)).enumerate() {
+            let c = (1.0 - kappa) * inputs.get(i).copied().unwrap_or(0.0);
             for l in 0..L {
+                if TRACE {
+                    e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
+                }
                 let wij = (w_b[l] + rate[l] * significant(e_b[l], cut[l])).max(0.0); // eq. 24
                 w_b[l] = wij;
                 s[l] += wij;
@@ -180,7 +221,6 @@ pub(crate) fn learn_in(
         }
         store(&mut sc.colsum, b, &s);
     }
-    invert(&mut sc.colsum)
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.

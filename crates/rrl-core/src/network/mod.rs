@@ -9,6 +9,7 @@ pub use buffers::StepReport;
 use step::StepBody;
 
 use crate::blocks::Blocked;
+use crate::deferred::{self, Deferred};
 use crate::output::Output;
 use crate::projection;
 use crate::rng::NoiseRng;
@@ -23,9 +24,11 @@ pub struct Network {
     /// SPEC 1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
     /// back from `w_in`, `elig_in` and `output` when the state is read.
     view: StateView,
-    /// W and e as the step keeps them (aligned blocks of 16 features, `blocks`).
+    /// W and e as the step keeps them (aligned blocks of 64 features, `blocks`).
     w_in: Blocked,
     elig_in: Blocked,
+    /// What the last step left to apply to `w_in` and `elig_in` (eq. 12's scale, eq. 14).
+    deferred: Deferred,
     /// W' and e' as the step keeps them (action-major).
     output: Output,
     rng: NoiseRng,
@@ -81,6 +84,7 @@ impl Network {
         Self {
             w_in: Blocked::from_rows(&state.w_in, n_in, n_feat),
             elig_in: Blocked::from_rows(&state.elig_in, n_in, n_feat),
+            deferred: Deferred::new(n_in),
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
@@ -113,13 +117,14 @@ impl Network {
     pub fn state(&self) -> &NetworkState {
         let (output, w_in, elig_in) = (&self.output, &self.w_in, &self.elig_in);
         let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
+        let (d, inv, kappa) = (&self.deferred, self.scratch.learn_in.inverse(), self.kappa);
         self.view.get(|s| {
             s.w_in.resize(syn_in, 0.0);
             s.elig_in.resize(syn_in, 0.0);
             s.w_out.resize(syn_out, 0.0);
             s.elig_out.resize(syn_out, 0.0);
-            w_in.to_rows(&mut s.w_in);
-            elig_in.to_rows(&mut s.elig_in);
+            let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, kappa));
+            deferred::write_dense(w_in, elig_in, inv, trace, &mut s.w_in, &mut s.elig_in);
             output.to_dense(&mut s.w_out, &mut s.elig_out);
         })
     }
@@ -137,6 +142,7 @@ impl Network {
         let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
         self.w_in = Blocked::from_rows(&state.w_in, n_in, n_feat);
         self.elig_in = Blocked::from_rows(&state.elig_in, n_in, n_feat);
+        self.deferred = Deferred::new(n_in);
         self.view = StateView::stale(without_step_copies(state));
         self.reported = false; // the last report described the old state
         Ok(())
@@ -162,6 +168,7 @@ impl Network {
         // Both layouts of e and e' become 0, so the dense ones stay as current as they were.
         self.view.get_mut_fresh().reset_traces();
         self.elig_in.fill_zero();
+        self.deferred.trace = false; // e is 0 now; W's pending scale stays
         self.output.reset_traces();
         self.scratch.n_active_prev = 0;
     }
@@ -258,6 +265,7 @@ impl Clone for Network {
             view: StateView::new(self.state().clone()),
             w_in: self.w_in.clone(),
             elig_in: self.elig_in.clone(),
+            deferred: self.deferred.clone(),
             output: self.output.clone(),
             rng: self.rng.clone(),
             kappa: self.kappa,

@@ -3,7 +3,7 @@
 
 use crate::simd::Body;
 use crate::{Error, MAX_INTERNAL};
-use crate::{activation, eligibility, lwta, predictor, projection, solidification};
+use crate::{activation, lwta, predictor, projection, solidification};
 
 use super::Network;
 
@@ -29,8 +29,12 @@ impl Network {
             self.view.get_mut_fresh()
         };
 
-        // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j.
-        projection::net_input(&self.w_in, inputs, &mut sc.z);
+        // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j, in the pass that first applies
+        // the previous step's pending division of eq. 12 (`deferred`). That changes
+        // nothing a reader of the state can see, so it may precede a refused step.
+        let inv = self.deferred.scale.then(|| sc.learn_in.inverse());
+        projection::net_input(&mut self.w_in, inv, inputs, &mut sc.z);
+        self.deferred.scale = false;
         self.rng.add_symmetric(c.noise_f, &mut sc.z, &mut sc.bits);
         if !all_finite(&sc.z) {
             return Err(Error::NumericalOverflow { quantity: "z" });
@@ -70,7 +74,6 @@ impl Network {
         // 7. Learning, only when a previous step exists.
         self.learned = learn && st.has_prev;
         let mut p_after = p_new; // step 11's p when W̄ does not change
-        let mut pending_normalize = false;
         self.r_internal = 0.0;
         if self.learned {
             // 7.1 Internal reinforcement (eq. 20).
@@ -101,15 +104,19 @@ impl Network {
                 r,
                 c.accum_rate,
             );
-            // 7.4 Input weights (eq. 24, 12). The multiply by 1/s_j of eq. 12 is applied
-            // in step 9's pass over W, fused with eq. 14 (W is not read in between).
+            // 7.4 Input weights (eq. 24, 12), in the pass that first applies the previous
+            // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
+            // to the next step's eq. 1, unless a column summed to 0.
             let m = &sc.modulation;
-            let (w_in, e_in) = (&mut self.w_in, &self.elig_in);
-            let empty_column = projection::learn_in(w_in, e_in, m, c.alpha * r, &mut sc.learn_in);
+            let d = &mut self.deferred;
+            let trace = d.pending_trace(&st.g, self.kappa);
+            let (w_in, e_in) = (&mut self.w_in, &mut self.elig_in);
+            let empty_column =
+                projection::learn_in(w_in, e_in, trace, m, c.alpha * r, &mut sc.learn_in);
             if empty_column {
                 projection::normalize_in(w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
             }
-            pending_normalize = !empty_column;
+            (d.scale, d.trace) = (!empty_column, false);
             // 7.5 Output weights (eq. 25, 13).
             self.output
                 .learn(m, c.alpha_out * r, &sc.fan_out, &mut sc.learn_out);
@@ -128,20 +135,11 @@ impl Network {
             return Ok(());
         }
 
-        // 9. Eligibility (eq. 14-15) with the updated weights.
-        if pending_normalize {
-            let inv = sc.learn_in.inverse();
-            eligibility::normalize_and_trace_in(
-                &mut self.elig_in,
-                &mut self.w_in,
-                inv,
-                inputs,
-                &sc.g_new,
-                self.kappa,
-            );
-        } else {
-            eligibility::trace_in(&mut self.elig_in, &self.w_in, inputs, &sc.g_new, self.kappa);
-        }
+        // 9. Eligibility (eq. 14-15) with the updated weights. Eq. 14 is left to the
+        // next step's pass over W and e (`deferred`); without a previous step nothing
+        // was pending (a reset drops the pending trace with e).
+        debug_assert!(self.learned || !self.deferred.trace);
+        self.deferred.defer_trace(inputs);
         self.output.trace(&sc.g_new, action, self.kappa_out);
         // 10. Predictor trace (B.8).
         predictor::trace(&mut st.pred_trace, &sc.g_new, c.upsilon);
