@@ -17,7 +17,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::blocks::{Blocked, L, load, store};
+use crate::blocks::{Blocked, L, blocks_for, load, store};
 use crate::eligibility::{self, Trace, flush};
 use crate::rng::NoiseRng;
 
@@ -121,7 +121,8 @@ fn add_row(acc: &mut [f32; L], w: &[f32; L], x: f32) {
     }
 }
 
-/// Per-feature scratch of [`learn_in`].
+/// Per-feature scratch of [`learn_in`], padded to whole blocks (the padding stays 0,
+/// so blocks are copied whole).
 #[derive(Debug, Clone)]
 pub(crate) struct LearnScratch {
     /// a_j = (α·R')·M_j.
@@ -130,18 +131,23 @@ pub(crate) struct LearnScratch {
     cut: Vec<f32>,
     /// Column sums of W (row sums of W'), then their inverses.
     colsum: Vec<f32>,
+    /// Features (the length before the padding).
+    n: usize,
 }
 
 impl LearnScratch {
     pub(crate) fn new(n_feat: usize) -> Self {
+        let padded = blocks_for(n_feat) * L;
         Self {
-            rate: vec![0.0; n_feat],
-            cut: vec![0.0; n_feat],
-            colsum: vec![0.0; n_feat],
+            rate: vec![0.0; padded],
+            cut: vec![0.0; padded],
+            colsum: vec![0.0; padded],
+            n: n_feat,
         }
     }
 
-    /// The reciprocals of the column sums left by [`learn_in`].
+    /// The reciprocals of the column sums left by [`learn_in`] (0 for a column that
+    /// summed to 0, and in the padding).
     pub(crate) fn inverse(&self) -> &[f32] {
         &self.colsum
     }
@@ -192,7 +198,7 @@ pub(crate) fn learn_in(
         None => learn_k::<false>(w, e, None, sc),
         t => learn_k::<true>(w, e, t, sc),
     }
-    invert(&mut sc.colsum)
+    invert(&mut sc.colsum[..sc.n])
 }
 
 #[inline(always)]
@@ -238,15 +244,15 @@ fn invert(sums: &mut [f32]) -> bool {
 /// column whose sum was 0 reset to `1/b_j` on its mask (`mask` is `[rows, cols]`).
 #[inline(always)]
 pub(crate) fn normalize_in(w: &mut Blocked, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
-    let inv = &sc.colsum;
     for b in 0..w.nb() {
-        let inv_b = load(inv, b);
+        let inv_b = load(&sc.colsum, b);
         for w_b in w.column_mut(b) {
             for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
                 *wij = flush(*wij * v);
             }
         }
     }
+    let inv = &sc.colsum[..sc.n];
     if inv.contains(&0.0) {
         reset_empty(w, mask, fan, inv);
     }
