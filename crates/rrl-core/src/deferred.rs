@@ -17,7 +17,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::Blocked;
-use crate::eligibility::{self, Trace, flush};
+use crate::eligibility::{self, Trace, flush_weight};
 
 /// What the last step left to apply to W and e.
 #[derive(Debug, Clone)]
@@ -69,7 +69,7 @@ pub(crate) fn write_dense(
     for i in 0..w.rows() {
         let c = trace.map_or(0.0, |t| (1.0 - t.kappa) * t.inputs[i]);
         for j in 0..cols {
-            let wn = inv.map_or(w.at(i, j), |inv| flush(w.at(i, j) * inv[j])); // eq. 12
+            let wn = inv.map_or(w.at(i, j), |inv| flush_weight(w.at(i, j) * inv[j])); // eq. 12
             let en = trace.map_or(e.at(i, j), |t| {
                 eligibility::trace(e.at(i, j), c, t.g[j], wn, t.kappa) // eq. 14
             });

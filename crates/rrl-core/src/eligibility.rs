@@ -19,6 +19,13 @@ pub(crate) fn flush(x: f32) -> f32 {
     if x.abs() < TRACE_FLOOR { 0.0 } else { x }
 }
 
+/// `flush` for an `x` that is not negative (a weight: ≥ +0 or -0): the same result,
+/// without the `abs` (for -0, `-0 < floor` holds as `|-0| < floor` does, and both give +0).
+#[inline(always)]
+pub(crate) fn flush_weight(x: f32) -> f32 {
+    if x < TRACE_FLOOR { 0.0 } else { x }
+}
+
 /// What eq. 14 needs besides e and W: the step's inputs, its G and κ = exp(-1/τ).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Trace<'a> {
@@ -48,6 +55,9 @@ mod tests {
     #[test]
     fn a_trace_decaying_below_the_floor_becomes_zero() {
         assert_eq!(trace(2.0 * TRACE_FLOOR, 0.5, 0.0, 1.0, 0.367_879_4), 0.0);
+        for w in [0.0, -0.0, TRACE_FLOOR, 0.5 * TRACE_FLOOR, 1.0, f32::MAX] {
+            assert_eq!(flush_weight(w).to_bits(), flush(w).to_bits());
+        }
         assert_eq!(flush(-TRACE_FLOOR), -TRACE_FLOOR);
     }
 }

@@ -18,7 +18,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, blocks_for, load, store};
-use crate::eligibility::{self, Trace, flush};
+use crate::eligibility::{self, Trace, flush_weight};
 use crate::rng::NoiseRng;
 
 /// A random mask of `rows × cols` where each entry is set with probability `p`, and
@@ -98,7 +98,7 @@ pub(crate) fn net_input(w: &mut Blocked, inv: Option<&[f32]>, inputs: &[f32], z:
             let inv = load(inv, b);
             for (w_b, &x) in w.column_mut(b).zip(inputs) {
                 for (wij, &v) in w_b.iter_mut().zip(&inv) {
-                    *wij = flush(*wij * v); // eq. 12
+                    *wij = flush_weight(*wij * v); // eq. 12
                 }
                 add_row(&mut acc, w_b, x);
             }
@@ -248,7 +248,7 @@ pub(crate) fn normalize_in(w: &mut Blocked, mask: &[bool], fan: &[u32], sc: &Lea
         let inv_b = load(&sc.colsum, b);
         for w_b in w.column_mut(b) {
             for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
-                *wij = flush(*wij * v);
+                *wij = flush_weight(*wij * v);
             }
         }
     }

@@ -21,8 +21,11 @@ pub(crate) fn accumulate(
     }
     for &j in act_prev {
         let j = j as usize;
+        let before = solid[j];
         solid[j] += r_pos * g_prev[j];
-        modulation[j] = plasticity(solid[j], accum_rate);
+        if solid[j] != before {
+            modulation[j] = plasticity(solid[j], accum_rate); // unchanged R̄, unchanged M
+        }
     }
 }
 
