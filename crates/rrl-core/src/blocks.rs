@@ -37,7 +37,10 @@ pub(crate) const fn blocks_for(n: usize) -> usize {
     n.div_ceil(L)
 }
 
-/// A `rows × cols` matrix, each row stored as `blocks_for(cols)` [`Block`]s.
+/// A `rows × cols` matrix in `blocks_for(cols)` columns of [`Block`]s, stored column of
+/// blocks by column of blocks: block `b` of rows 0, 1, ... is contiguous, the order in
+/// which every pass reads them (no row stride, so no cache-set or 4K-alias conflicts
+/// when a row is a power of two in bytes, and a plain stream on large fields).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Blocked {
     data: Vec<Block>,
@@ -115,37 +118,39 @@ impl Blocked {
     /// Entry `(r, c)`.
     #[inline(always)]
     pub(crate) fn at(&self, r: usize, c: usize) -> f32 {
-        self.data[r * self.nb + c / L].0[c % L]
+        self.data[c / L * self.rows + r].0[c % L]
     }
 
     #[inline(always)]
     pub(crate) fn at_mut(&mut self, r: usize, c: usize) -> &mut f32 {
-        &mut self.data[r * self.nb + c / L].0[c % L]
+        &mut self.data[c / L * self.rows + r].0[c % L]
     }
 
     /// Block `b` of row `r`.
     #[inline(always)]
     pub(crate) fn block(&self, r: usize, b: usize) -> &[f32; L] {
-        &self.data[r * self.nb + b].0
+        &self.data[b * self.rows + r].0
     }
 
     #[inline(always)]
     pub(crate) fn block_mut(&mut self, r: usize, b: usize) -> &mut [f32; L] {
-        &mut self.data[r * self.nb + b].0
+        &mut self.data[b * self.rows + r].0
     }
 
-    /// Block `b` of every row, row by row.
+    /// Block `b` of every row, row by row (contiguous in memory).
     #[inline(always)]
     pub(crate) fn column(&self, b: usize) -> impl Iterator<Item = &[f32; L]> {
-        self.data.chunks_exact(self.nb).map(move |row| &row[b].0)
+        self.data[b * self.rows..(b + 1) * self.rows]
+            .iter()
+            .map(|blk| &blk.0)
     }
 
     /// Block `b` of every row, row by row, to change.
     #[inline(always)]
     pub(crate) fn column_mut(&mut self, b: usize) -> impl Iterator<Item = &mut [f32; L]> {
-        self.data
-            .chunks_exact_mut(self.nb)
-            .map(move |row| &mut row[b].0)
+        self.data[b * self.rows..(b + 1) * self.rows]
+            .iter_mut()
+            .map(|blk| &mut blk.0)
     }
 
     /// Every entry 0 (`reset_traces`).
