@@ -213,20 +213,37 @@ fn learn_k<const TRACE: bool>(
     for b in 0..w.nb() {
         let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
         let g = if TRACE { load(g, b) } else { [0.0; L] };
-        let mut s = [0.0f32; L];
-        for (i, (w_b, e_b)) in w.column_mut(b).zip(e.column_mut(b)).enumerate() {
-            let c = (1.0 - kappa) * inputs.get(i).copied().unwrap_or(0.0);
-            for l in 0..L {
-                if TRACE {
-                    e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
-                }
-                let wij = (w_b[l] + rate[l] * significant(e_b[l], cut[l])).max(0.0); // eq. 24
-                w_b[l] = wij;
-                s[l] += wij;
-            }
-        }
+        let rows = w.column_mut(b).zip(e.column_mut(b));
+        let s = learn_block::<TRACE>(rows, inputs, &g, kappa, &rate, &cut);
         store(&mut sc.colsum, b, &s);
     }
+}
+
+/// One block of [`learn_in`] down the rows; returns its column sums. (A separate
+/// function that returns the sums by value, so that they stay in registers.)
+#[inline(always)]
+fn learn_block<'a, const TRACE: bool>(
+    rows: impl Iterator<Item = (&'a mut [f32; L], &'a mut [f32; L])>,
+    inputs: &[f32],
+    g: &[f32; L],
+    kappa: f32,
+    rate: &[f32; L],
+    cut: &[f32; L],
+) -> [f32; L] {
+    let mut s = [0.0f32; L];
+    for (i, (w_b, e_b)) in rows.enumerate() {
+        let c = (1.0 - kappa) * inputs.get(i).copied().unwrap_or(0.0);
+        for l in 0..L {
+            if TRACE {
+                e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
+            }
+            w_b[l] = (w_b[l] + rate[l] * significant(e_b[l], cut[l])).max(0.0); // eq. 24
+        }
+        for (s, &wij) in s.iter_mut().zip(w_b.iter()) {
+            *s += wij;
+        }
+    }
+    s
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
