@@ -25,6 +25,9 @@ pub(crate) struct Output {
     e: Blocked,
     /// The mask, transposed, `[n_act, n_feat]` (for eq. 13's reset of a row summing to 0).
     mask: Vec<bool>,
+    /// Every e' is 0 or at least 2^-100 in magnitude: true once eq. 15 (which flushes)
+    /// has written them all; false for e' handed in from outside until then.
+    clean: bool,
 }
 
 /// `dst[c * rows + r] = src[r * cols + c]`.
@@ -44,6 +47,7 @@ impl Output {
             w: Blocked::from_columns(w, n_act, n_feat),
             e: Blocked::from_columns(e, n_act, n_feat),
             mask: vec![false; mask.len()],
+            clean: false,
         };
         transpose(mask, n_feat, n_act, &mut out.mask);
         out
@@ -105,7 +109,7 @@ impl Output {
     /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`projection`).
     #[inline(always)]
     pub(crate) fn learn(&mut self, m: &[f32], alpha_r: f32, fan: &[u32], sc: &mut LearnScratch) {
-        projection::learn_in(&mut self.w, &mut self.e, None, m, alpha_r, sc);
+        projection::learn_in(&mut self.w, &mut self.e, None, self.clean, m, alpha_r, sc);
         projection::normalize_in(&mut self.w, &self.mask, fan, sc);
     }
 
@@ -114,6 +118,7 @@ impl Output {
     /// the others, where the second term is exactly 0.
     #[inline(always)]
     pub(crate) fn trace(&mut self, g: &[f32], action: usize, kappa: f32) {
+        self.clean = true;
         let one_minus = 1.0 - kappa;
         for b in 0..self.e.nb() {
             let gb: [f32; L] = load(g, b);

@@ -18,7 +18,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, blocks_for, load, store};
-use crate::eligibility::{self, Trace, flush_weight};
+use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
 use crate::rng::NoiseRng;
 
 /// A random mask of `rows × cols` where each entry is set with probability `p`, and
@@ -189,14 +189,15 @@ pub(crate) fn learn_in(
     w: &mut Blocked,
     e: &mut Blocked,
     trace: Option<Trace<'_>>,
+    clean: bool,
     m: &[f32],
     alpha_r: f32,
     sc: &mut LearnScratch,
 ) -> bool {
     sc.prepare(m, alpha_r);
     match trace {
-        None => learn_k::<false>(w, e, None, sc),
-        t => learn_k::<true>(w, e, t, sc),
+        None => learn_k::<false>(w, e, None, clean, sc),
+        t => learn_k::<true>(w, e, t, true, sc), // the trace leaves e clean
     }
     invert(&mut sc.colsum[..sc.n])
 }
@@ -206,6 +207,7 @@ fn learn_k<const TRACE: bool>(
     w: &mut Blocked,
     e: &mut Blocked,
     trace: Option<Trace<'_>>,
+    clean: bool,
     sc: &mut LearnScratch,
 ) {
     let (inputs, g, kappa): (&[f32], &[f32], f32) =
@@ -214,15 +216,25 @@ fn learn_k<const TRACE: bool>(
         let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
         let g = if TRACE { load(g, b) } else { [0.0; L] };
         let rows = w.column_mut(b).zip(e.column_mut(b));
-        let s = learn_block::<TRACE>(rows, inputs, &g, kappa, &rate, &cut);
+        let s = if clean && cut.iter().all(|&c| c <= TRACE_FLOOR) {
+            learn_block::<TRACE, false>(rows, inputs, &g, kappa, &rate, &cut)
+        } else {
+            learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
+        };
         store(&mut sc.colsum, b, &s);
     }
 }
 
 /// One block of [`learn_in`] down the rows; returns its column sums. (A separate
 /// function that returns the sums by value, so that they stay in registers.)
+///
+/// `CUT`: apply [`significant`]. It can be skipped, with the same result, where every
+/// e is clean (0, or at least 2^-100 in magnitude, as a flushed trace is) and every
+/// cut-off is at most 2^-100 (|a_j| ≥ 2^-26): then `significant(e, cut)` is `e`. In
+/// the paper's runs that holds for every block nearly always (a_j = α·R'·M_j is far
+/// above 2^-26 unless R' is nearly 0 or a feature has all but frozen).
 #[inline(always)]
-fn learn_block<'a, const TRACE: bool>(
+fn learn_block<'a, const TRACE: bool, const CUT: bool>(
     rows: impl Iterator<Item = (&'a mut [f32; L], &'a mut [f32; L])>,
     inputs: &[f32],
     g: &[f32; L],
@@ -237,7 +249,12 @@ fn learn_block<'a, const TRACE: bool>(
             if TRACE {
                 e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
             }
-            w_b[l] = (w_b[l] + rate[l] * significant(e_b[l], cut[l])).max(0.0); // eq. 24
+            let e = if CUT {
+                significant(e_b[l], cut[l])
+            } else {
+                e_b[l]
+            };
+            w_b[l] = (w_b[l] + rate[l] * e).max(0.0); // eq. 24
         }
         for (s, &wij) in s.iter_mut().zip(w_b.iter()) {
             *s += wij;
@@ -284,6 +301,63 @@ fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
             if s == 0.0 && mask[r * cols + c] {
                 *w.at_mut(r, c) = 1.0 / b as f32;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eligibility::flush;
+    use crate::rng::NoiseRng;
+
+    /// Eq. 24's pass with the cut-off skipped where it may be (clean e) gives the same
+    /// bits as with it applied everywhere, for rates large, small and 0, including
+    /// subnormal products, and weights and traces at and around the 2^-100 floor.
+    #[test]
+    fn skipping_the_cut_off_on_clean_traces_changes_no_bit() {
+        let (rows, cols) = (7, 150);
+        let mut rng = NoiseRng::seed_from_u64(5);
+        let pick = |rng: &mut NoiseRng, tiny: f32| match rng.index(4) {
+            0 => 0.0,
+            1 => tiny * (1.0 + rng.unit()),
+            _ => rng.symmetric(1.0),
+        };
+        for round in 0..50 {
+            let e_dense: Vec<f32> = (0..rows * cols)
+                .map(|_| flush(pick(&mut rng, TRACE_FLOOR)))
+                .collect();
+            let w_dense: Vec<f32> = (0..rows * cols)
+                .map(|_| flush(pick(&mut rng, TRACE_FLOOR).abs()))
+                .collect();
+            // Half the rounds with every M_j large (the skip applies), half with some
+            // columns all but frozen (it must not, in their blocks).
+            let m: Vec<f32> = (0..cols)
+                .map(|_| match (round % 2, rng.index(3)) {
+                    (1, 0) => 1e-30,
+                    (1, 1) => 1e-9,
+                    _ => 0.5 + 0.5 * rng.unit(),
+                })
+                .collect();
+            let alpha_r = [0.0, 1e-12, 0.03, -0.5][round % 4];
+            let mut out = Vec::new();
+            for clean in [false, true] {
+                let (mut w, mut e) = (
+                    Blocked::from_rows(&w_dense, rows, cols),
+                    Blocked::from_rows(&e_dense, rows, cols),
+                );
+                let mut sc = LearnScratch::new(cols);
+                let empty = learn_in(&mut w, &mut e, None, clean, &m, alpha_r, &mut sc);
+                let mut w_back = vec![0.0; rows * cols];
+                w.to_rows(&mut w_back);
+                let bits: Vec<u32> = w_back
+                    .iter()
+                    .chain(sc.inverse())
+                    .map(|x| x.to_bits())
+                    .collect();
+                out.push((empty, bits));
+            }
+            assert_eq!(out[0], out[1], "round {round}");
         }
     }
 }

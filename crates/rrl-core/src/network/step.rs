@@ -112,7 +112,7 @@ impl Network {
             let trace = d.pending_trace(&st.g, self.kappa);
             let (w_in, e_in) = (&mut self.w_in, &mut self.elig_in);
             let empty_column =
-                projection::learn_in(w_in, e_in, trace, m, c.alpha * r, &mut sc.learn_in);
+                projection::learn_in(w_in, e_in, trace, false, m, c.alpha * r, &mut sc.learn_in);
             if empty_column {
                 projection::normalize_in(w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
             }
