@@ -3,9 +3,9 @@
 //! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
 //!
 //! Storage is dense and masked: W is `[n_in, n_feat]` (W' is kept transposed,
-//! `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned blocks of 16
-//! features (`blocks`). Every pass runs a group of blocks at a time down the rows, so
-//! it vectorises without reordering any sum (each `Z_j` and each column sum is
+//! `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned blocks of 64
+//! features (`blocks`). Every pass runs one block at a time down the rows, so it
+//! vectorises without reordering any sum (each `Z_j` and each column sum is
 //! accumulated in input order, as a scalar loop would), which keeps results
 //! bit-identical across builds.
 //!
@@ -180,10 +180,12 @@ fn significant(e: f32, cut: f32) -> f32 {
 /// evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
 ///
 /// With `trace`, the previous step's eq. 14 is applied to e first, in the same pass,
-/// with exactly the arithmetic it would have had in that step (`deferred`). The
-/// division by s_j is left to the next step's [`net_input`], or applied by
-/// [`normalize_in`] when some column summed to 0 (the return value), which also resets
-/// those columns to `1/b_j` on the mask.
+/// with exactly the arithmetic it would have had in that step (`deferred`). `clean`
+/// says that every e is already 0 or at least 2^-100 in magnitude (as after a trace),
+/// which lets blocks skip the cut-off ([`learn_block`]). The division by s_j is the
+/// caller's: W leaves it to the next step's [`net_input`] unless some column summed to
+/// 0 (the return value); W' applies it at once. Either way [`normalize_in`] does it
+/// when a column summed to 0, and resets those columns to `1/b_j` on the mask.
 #[inline(always)]
 pub(crate) fn learn_in(
     w: &mut Blocked,
