@@ -40,12 +40,16 @@ mod error;
 mod lwta;
 mod network;
 mod output;
+mod packed;
+#[cfg(target_arch = "x86_64")]
+mod packed_avx512;
 mod predictor;
 mod projection;
 mod rng;
 mod simd;
 mod solidification;
 mod state;
+mod synapses;
 mod view;
 
 pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
@@ -61,6 +65,7 @@ pub use error::Error;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;
 pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};
+pub use synapses::Layout;
 
 /// Action indices of SPEC 3: `{Left, Straight, Right} × {Forward, Reverse}`.
 pub mod actions {

@@ -2,17 +2,17 @@
 //! initialisation (eq. 6-7), W's forward product (eq. 1), and the normalised Hebbian
 //! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
 //!
-//! Storage is dense and masked: W is `[n_in, n_feat]` (W' is kept transposed,
-//! `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned blocks of 64
-//! features (`blocks`). Every pass runs one block at a time down the rows, so it
+//! The passes here are those of the dense, masked storage: W is `[n_in, n_feat]` (W' is
+//! kept transposed, `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned
+//! blocks of 64 features (`blocks`); `packed` has the same passes over the synapses on
+//! the mask only, and `synapses` chooses between them for W. Every pass runs one block at a time down the rows, so it
 //! vectorises without reordering any sum (each `Z_j` and each column sum is
 //! accumulated in input order, as a scalar loop would), which keeps results
 //! bit-identical across builds.
 //!
 //! Normalisation (eq. 12-13) multiplies by the reciprocal of the sum: one division per
 //! column instead of one per synapse, within 1 ulp of a division; a weight that falls
-//! below 2^-100 is flushed to 0 like the traces (see `eligibility`). At the paper's 35% density this
-//! beats an index-chasing sparse layout; see BENCHMARKS.md.
+//! below 2^-100 is flushed to 0 like the traces (see `eligibility`).
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -152,7 +152,22 @@ impl LearnScratch {
         &self.colsum
     }
 
-    fn prepare(&mut self, m: &[f32], alpha_r: f32) {
+    /// a_j = (α·R')·M_j, after [`LearnScratch::prepare`].
+    pub(crate) fn rate(&self) -> &[f32] {
+        &self.rate
+    }
+
+    /// The cut-offs of [`significant`], after [`LearnScratch::prepare`].
+    pub(crate) fn cut(&self) -> &[f32] {
+        &self.cut
+    }
+
+    /// The column sums, written by a pass and inverted by [`finish`].
+    pub(crate) fn colsum_mut(&mut self) -> &mut [f32] {
+        &mut self.colsum
+    }
+
+    pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32) {
         for ((a, c), &mj) in self.rate.iter_mut().zip(self.cut.iter_mut()).zip(m) {
             *a = alpha_r * mj;
             *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
@@ -171,7 +186,7 @@ const SUBNORMAL: f32 = f32::MIN_POSITIVE;
 /// before the multiply keeps subnormals (slow on x86) out of the loop without
 /// changing any result. (A padding lane has `cut = 0` and `e = 0`, and stays 0.)
 #[inline(always)]
-fn significant(e: f32, cut: f32) -> f32 {
+pub(crate) fn significant(e: f32, cut: f32) -> f32 {
     if e.abs() < cut { 0.0 } else { e }
 }
 
@@ -201,6 +216,13 @@ pub(crate) fn learn_in(
         None => learn_k::<false>(w, e, None, clean, sc),
         t => learn_k::<true>(w, e, t, true, sc), // the trace leaves e clean
     }
+    finish(sc)
+}
+
+/// The reciprocals of the column sums a pass left in `sc`; returns whether a column
+/// summed to 0 (its inverse is then 0).
+#[inline(always)]
+pub(crate) fn finish(sc: &mut LearnScratch) -> bool {
     invert(&mut sc.colsum[..sc.n])
 }
 

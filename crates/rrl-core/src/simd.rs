@@ -51,7 +51,16 @@ impl Kernel {
         widest
     }
 
+    /// Whether this is the AVX-512 kernel (whose CPU has AVX-512 F).
+    pub(crate) fn has_avx512(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        return self == Kernel::Avx512;
+        #[cfg(not(target_arch = "x86_64"))]
+        false
+    }
+
     /// Lanes of `f32` per vector register.
+    #[cfg(any(feature = "std", test))]
     fn width(self) -> usize {
         match self {
             Kernel::Portable => 4,
@@ -148,7 +157,7 @@ fn avx512<B: Body>(body: B) -> B::Output {
 #[cfg(test)]
 mod tests {
     use super::Kernel;
-    use crate::{Network, NetworkConfig, NetworkState, NoiseRng};
+    use crate::{Layout, Network, NetworkConfig, NetworkState, NoiseRng};
 
     fn bits(s: &NetworkState) -> alloc::vec::Vec<u32> {
         let mut v = alloc::vec::Vec::new();
@@ -166,9 +175,11 @@ mod tests {
     fn run(
         cfg: NetworkConfig,
         k: Kernel,
+        layout: Layout,
         steps: usize,
     ) -> (alloc::vec::Vec<usize>, alloc::vec::Vec<u32>) {
-        let mut net = Network::new(cfg, 7).unwrap().with_kernel(k);
+        let net = Network::new(cfg, 7).unwrap().with_kernel(k);
+        let mut net = net.with_layout(layout);
         let mut data = NoiseRng::seed_from_u64(99);
         let mut actions = alloc::vec::Vec::new();
         for t in 0..steps {
@@ -191,19 +202,31 @@ mod tests {
         (actions, bits(net.state()))
     }
 
+    /// Every kernel, with W and e in either layout (`synapses`), gives the bits of the
+    /// portable kernel on dense blocks; 40 inputs take the packed layout's gathers
+    /// (too many for AVX-512's register table), 7 and 22 its permutes.
     #[test]
-    fn every_kernel_gives_the_same_bits() {
+    fn every_kernel_and_layout_gives_the_same_bits() {
         let mut odd = NetworkConfig::with_sizes(7, 37, 3);
         odd.scale = 2.5;
         odd.p_out = 0.6;
+        let mut sparse = NetworkConfig::with_sizes(40, 90, 4);
+        sparse.p_in = 0.1;
         for cfg in [
             NetworkConfig::paper(),
             NetworkConfig::with_sizes(22, 203, 6),
             odd,
+            sparse,
         ] {
-            let portable = run(cfg, Kernel::Portable, 400);
+            let portable = run(cfg, Kernel::Portable, Layout::Dense, 400);
             for k in Kernel::available() {
-                assert!(run(cfg, k, 400) == portable, "{k:?} differs from Portable");
+                for layout in [Layout::Dense, Layout::Packed] {
+                    let differs = run(cfg, k, layout, 400) != portable;
+                    assert!(
+                        !differs,
+                        "{k:?} on {layout:?} differs from Portable on Dense"
+                    );
+                }
             }
         }
     }

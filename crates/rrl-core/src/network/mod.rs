@@ -8,12 +8,12 @@ use buffers::Scratch;
 pub use buffers::StepReport;
 use step::StepBody;
 
-use crate::blocks::Blocked;
-use crate::deferred::{self, Deferred};
+use crate::deferred::Deferred;
 use crate::output::Output;
 use crate::projection;
 use crate::rng::NoiseRng;
 use crate::simd::Kernel;
+use crate::synapses::{Layout, Synapses};
 use crate::view::StateView;
 use crate::{Error, MAX_INPUT, MAX_REWARD, NetworkConfig, NetworkState};
 use alloc::vec::Vec;
@@ -22,12 +22,11 @@ use alloc::vec::Vec;
 pub struct Network {
     config: NetworkConfig,
     /// SPEC 1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
-    /// back from `w_in`, `elig_in` and `output` when the state is read.
+    /// back from `synapses` and `output` when the state is read.
     view: StateView,
-    /// W and e as the step keeps them (aligned blocks of 64 features, `blocks`).
-    w_in: Blocked,
-    elig_in: Blocked,
-    /// What the last step left to apply to `w_in` and `elig_in` (eq. 12's scale, eq. 14).
+    /// W and e as the step keeps them (dense blocks or packed, `synapses`).
+    synapses: Synapses,
+    /// What the last step left to apply to `synapses` (eq. 12's scale, eq. 14).
     deferred: Deferred,
     /// W' and e' as the step keeps them (action-major).
     output: Output,
@@ -80,10 +79,9 @@ impl Network {
             &state.mask_out,
             config.n_features,
         );
-        let (n_in, n_feat) = (config.n_inputs, config.n_features);
+        let (n_in, kernel) = (config.n_inputs, Kernel::detect());
         Self {
-            w_in: Blocked::from_rows(&state.w_in, n_in, n_feat),
-            elig_in: Blocked::from_rows(&state.elig_in, n_in, n_feat),
+            synapses: Synapses::new(&state.w_in, &state.elig_in, &state.mask_in, n_in, kernel),
             deferred: Deferred::new(n_in),
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
@@ -97,7 +95,7 @@ impl Network {
             last_action: 0,
             reported: false,
             scratch,
-            kernel: Kernel::detect(),
+            kernel,
         }
     }
 
@@ -108,6 +106,16 @@ impl Network {
         self
     }
 
+    /// The same network with W and e in `layout` (tests compare the layouts).
+    #[cfg(test)]
+    pub(crate) fn with_layout(mut self, layout: Layout) -> Self {
+        let s = self.state().clone();
+        let n_in = self.config.n_inputs;
+        self.synapses = Synapses::new_in(layout, &s.w_in, &s.elig_in, &s.mask_in, n_in);
+        self.deferred = Deferred::new(n_in);
+        self
+    }
+
     /// The configuration (never changed by learning).
     pub fn config(&self) -> &NetworkConfig {
         &self.config
@@ -115,7 +123,7 @@ impl Network {
 
     /// The state, under SPEC 1.1's names.
     pub fn state(&self) -> &NetworkState {
-        let (output, w_in, elig_in) = (&self.output, &self.w_in, &self.elig_in);
+        let (output, synapses) = (&self.output, &self.synapses);
         let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
         let (d, inv, kappa) = (&self.deferred, self.scratch.learn_in.inverse(), self.kappa);
         self.view.get(|s| {
@@ -124,7 +132,7 @@ impl Network {
             s.w_out.resize(syn_out, 0.0);
             s.elig_out.resize(syn_out, 0.0);
             let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, kappa));
-            deferred::write_dense(w_in, elig_in, inv, trace, &mut s.w_in, &mut s.elig_in);
+            synapses.write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
             output.to_dense(&mut s.w_out, &mut s.elig_out);
         })
     }
@@ -139,9 +147,14 @@ impl Network {
             &state.mask_out,
             self.config.n_features,
         );
-        let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
-        self.w_in = Blocked::from_rows(&state.w_in, n_in, n_feat);
-        self.elig_in = Blocked::from_rows(&state.elig_in, n_in, n_feat);
+        let n_in = self.config.n_inputs;
+        self.synapses = Synapses::new(
+            &state.w_in,
+            &state.elig_in,
+            &state.mask_in,
+            n_in,
+            self.kernel,
+        );
         self.deferred = Deferred::new(n_in);
         self.view = StateView::stale(without_step_copies(state));
         self.reported = false; // the last report described the old state
@@ -151,6 +164,11 @@ impl Network {
     /// M_j = exp(-accum_rate·R̄_j) of eq. 23 for every feature: its plasticity, in (0, 1].
     pub fn plasticity(&self) -> &[f32] {
         &self.scratch.modulation
+    }
+
+    /// How W and e are stored (chosen at construction; results never depend on it).
+    pub fn layout(&self) -> Layout {
+        self.synapses.layout()
     }
 
     /// The noise generator (its state travels with checkpoints).
@@ -167,7 +185,7 @@ impl Network {
     pub fn reset_traces(&mut self) {
         // Both layouts of e and e' become 0, so the dense ones stay as current as they were.
         self.view.get_mut_fresh().reset_traces();
-        self.elig_in.fill_zero();
+        self.synapses.reset_traces();
         self.deferred.trace = false; // e is 0 now; W's pending scale stays
         self.output.reset_traces();
         self.scratch.n_active_prev = 0;
@@ -263,8 +281,7 @@ impl Clone for Network {
         Self {
             config: self.config,
             view: StateView::new(self.state().clone()),
-            w_in: self.w_in.clone(),
-            elig_in: self.elig_in.clone(),
+            synapses: self.synapses.clone(),
             deferred: self.deferred.clone(),
             output: self.output.clone(),
             rng: self.rng.clone(),

@@ -3,7 +3,7 @@
 
 use crate::simd::Body;
 use crate::{Error, MAX_INTERNAL};
-use crate::{activation, lwta, predictor, projection, solidification};
+use crate::{activation, lwta, predictor, solidification};
 
 use super::Network;
 
@@ -33,7 +33,8 @@ impl Network {
         // the previous step's pending division of eq. 12 (`deferred`). That changes
         // nothing a reader of the state can see, so it may precede a refused step.
         let inv = self.deferred.scale.then(|| sc.learn_in.inverse());
-        projection::net_input(&mut self.w_in, inv, inputs, &mut sc.z);
+        let k = self.kernel;
+        self.synapses.net_input(k, inv, inputs, &mut sc.z);
         self.deferred.scale = false;
         self.rng.add_symmetric(c.noise_f, &mut sc.z, &mut sc.bits);
         if !all_finite(&sc.z) {
@@ -110,11 +111,10 @@ impl Network {
             let m = &sc.modulation;
             let d = &mut self.deferred;
             let trace = d.pending_trace(&st.g, self.kappa);
-            let (w_in, e_in) = (&mut self.w_in, &mut self.elig_in);
-            let empty_column =
-                projection::learn_in(w_in, e_in, trace, false, m, c.alpha * r, &mut sc.learn_in);
+            let syn = &mut self.synapses;
+            let empty_column = syn.learn(k, trace, m, c.alpha * r, &mut sc.learn_in);
             if empty_column {
-                projection::normalize_in(w_in, &st.mask_in, &sc.fan_in, &sc.learn_in);
+                syn.normalize(&st.mask_in, &sc.fan_in, &sc.learn_in);
             }
             (d.scale, d.trace) = (!empty_column, false);
             // 7.5 Output weights (eq. 25, 13).

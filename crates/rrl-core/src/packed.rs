@@ -1,0 +1,291 @@
+//! W and e stored by connection: only the synapses on `mask_in` (SPEC 1.1) are kept,
+//! so the passes of eq. 1, 12, 14 and 24 touch each synapse, not each input-feature
+//! pair. At the paper's density (`p_in` = 0.35) that is about half the work of the
+//! dense blocks (`blocks`), and at low density far less.
+//!
+//! The field is cut into blocks of [`P`] = 16 features. Row `r` of a block holds, for
+//! each of its features, that feature's `r`-th input in ascending order (its index,
+//! W_ij and e_ij), so a block has as many rows as its largest fan-in b_j; a feature with
+//! fewer inputs has padding slots (W = e = 0, input 0) in the last rows. Each lane then
+//! runs down its feature's inputs in the order the dense loops do, and the entries the
+//! dense layout holds off the mask are exactly 0 (`NetworkState::validate` refuses
+//! anything else) and add exactly nothing to a sum that starts at +0. So every result
+//! is bit-identical to the dense passes (tested, and by the golden run).
+//!
+//! A lane reads its input through an index. The passes here do that with plain
+//! indexing (LLVM emits a gather); `packed_avx512` does it with a two-register permute
+//! (`vpermt2ps`) when there are at most 32 inputs, which is what makes this layout
+//! faster than the dense one at the paper's density (BENCHMARKS.md).
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
+use crate::projection::{LearnScratch, significant};
+
+/// Features per block: one AVX-512 register of `f32`.
+pub(crate) const P: usize = 16;
+
+/// One row of a block: for each of its [`P`] features, one input, W_ij and e_ij.
+#[repr(C, align(64))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Slot {
+    pub(crate) input: [u32; P],
+    pub(crate) w: [f32; P],
+    pub(crate) e: [f32; P],
+}
+
+const EMPTY: Slot = Slot {
+    input: [0; P],
+    w: [0.0; P],
+    e: [0.0; P],
+};
+
+/// W and e by connection (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Packed {
+    slots: Vec<Slot>,
+    /// Block `b` is `slots[start[b]..start[b + 1]]`.
+    start: Vec<usize>,
+    /// b_j: the real slots of feature j are its first `fan[j]` rows.
+    fan: Vec<u32>,
+    n_in: usize,
+}
+
+impl Packed {
+    /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask.
+    pub(crate) fn from_dense(w: &[f32], e: &[f32], mask: &[bool], n_in: usize) -> Self {
+        let n_feat = w.len() / n_in.max(1);
+        let nb = n_feat.div_ceil(P);
+        let mut p = Self {
+            slots: Vec::new(),
+            start: vec![0],
+            fan: vec![0; n_feat],
+            n_in,
+        };
+        let mut lists: [Vec<u32>; P] = Default::default();
+        for b in 0..nb {
+            for (l, list) in lists.iter_mut().enumerate() {
+                list.clear();
+                let j = b * P + l;
+                if j < n_feat {
+                    list.extend((0..n_in as u32).filter(|&i| mask[i as usize * n_feat + j]));
+                    p.fan[j] = list.len() as u32;
+                }
+            }
+            let height = lists.iter().map(Vec::len).max().unwrap_or(0);
+            for r in 0..height {
+                let mut s = EMPTY;
+                for (l, list) in lists.iter().enumerate() {
+                    if let Some(&i) = list.get(r) {
+                        let at = i as usize * n_feat + b * P + l;
+                        (s.input[l], s.w[l], s.e[l]) = (i, w[at], e[at]);
+                    }
+                }
+                p.slots.push(s);
+            }
+            p.start.push(p.slots.len());
+        }
+        p
+    }
+
+    /// Blocks of [`P`] features.
+    pub(crate) fn nb(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Slots (rows of blocks) in all: the memory and the work of a pass.
+    pub(crate) fn n_slots(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The rows of block `b`.
+    #[inline(always)]
+    pub(crate) fn block(&self, b: usize) -> &[Slot] {
+        &self.slots[self.start[b]..self.start[b + 1]]
+    }
+
+    #[inline(always)]
+    pub(crate) fn block_mut(&mut self, b: usize) -> &mut [Slot] {
+        &mut self.slots[self.start[b]..self.start[b + 1]]
+    }
+
+    /// Every e 0 (`reset_traces`).
+    pub(crate) fn fill_zero_traces(&mut self) {
+        for s in &mut self.slots {
+            s.e = [0.0; P];
+        }
+    }
+
+    /// The real slots as `(feature j, input i, slot)`, for the cold paths.
+    fn real(&self) -> impl Iterator<Item = (usize, usize, usize, &Slot)> {
+        (0..self.nb()).flat_map(move |b| {
+            self.block(b).iter().enumerate().flat_map(move |(r, s)| {
+                (0..P).filter_map(move |l| {
+                    let j = b * P + l;
+                    let real = self.fan.get(j).is_some_and(|&f| (r as u32) < f);
+                    real.then_some((j, s.input[l] as usize, l, s))
+                })
+            })
+        })
+    }
+
+    /// W and e as SPEC 1.1 stores them, with what is pending applied (as
+    /// `deferred::write_dense` does for the dense blocks): `flush(W·(1/s_j))` when `inv`
+    /// is given, then eq. 14 when `trace` is. Entries off the mask are 0.
+    pub(crate) fn write_dense(
+        &self,
+        inv: Option<&[f32]>,
+        trace: Option<Trace<'_>>,
+        w_out: &mut [f32],
+        e_out: &mut [f32],
+    ) {
+        w_out.fill(0.0);
+        e_out.fill(0.0);
+        let n_feat = self.fan.len();
+        for (j, i, l, s) in self.real() {
+            let wn = inv.map_or(s.w[l], |inv| flush_weight(s.w[l] * inv[j])); // eq. 12
+            let en = trace.map_or(s.e[l], |t| {
+                let c = (1.0 - t.kappa) * t.inputs[i];
+                eligibility::trace(s.e[l], c, t.g[j], wn, t.kappa) // eq. 14
+            });
+            (w_out[i * n_feat + j], e_out[i * n_feat + j]) = (wn, en);
+        }
+    }
+
+    /// Eq. 12's reset: a feature whose column summed to 0 (inverse stored as 0, and
+    /// `fan` > 0) gets `1/b_j` on each of its inputs.
+    #[cold]
+    pub(crate) fn reset_empty(&mut self, inv: &[f32]) {
+        let nb = self.nb();
+        for b in 0..nb {
+            let (lo, hi) = (self.start[b], self.start[b + 1]);
+            for (r, s) in self.slots[lo..hi].iter_mut().enumerate() {
+                for l in 0..P {
+                    let j = b * P + l;
+                    let fan = self.fan.get(j).copied().unwrap_or(0);
+                    if (r as u32) < fan && inv[j] == 0.0 {
+                        s.w[l] = 1.0 / fan as f32;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Inputs this layout was built for.
+    pub(crate) fn n_in(&self) -> usize {
+        self.n_in
+    }
+}
+
+/// Features `b·P .. b·P + P` of a per-feature vector, zero past its end.
+#[inline(always)]
+pub(crate) fn load16(v: &[f32], b: usize) -> [f32; P] {
+    let j0 = b * P;
+    let mut out = [0.0; P];
+    if let Some(full) = v.get(j0..j0 + P) {
+        out.copy_from_slice(full);
+    } else if let Some(part) = v.get(j0..) {
+        out[..part.len()].copy_from_slice(part);
+    }
+    out
+}
+
+/// Store the lanes of block `b` that are features of `v`.
+#[inline(always)]
+pub(crate) fn store16(v: &mut [f32], b: usize, x: &[f32; P]) {
+    let j0 = b * P;
+    let n = v.len();
+    if j0 + P <= n {
+        v[j0..j0 + P].copy_from_slice(x);
+    } else if j0 < n {
+        v[j0..].copy_from_slice(&x[..n - j0]);
+    }
+}
+
+/// Eq. 1 without the noise on the packed layout, after the previous step's eq. 12
+/// when `inv` is given: as `projection::net_input`, lane by lane.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // lanes index several arrays
+pub(crate) fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
+    for b in 0..p.nb() {
+        let mut acc = [0.0f32; P];
+        if let Some(inv) = inv {
+            let inv = load16(inv, b);
+            for s in p.block_mut(b) {
+                for l in 0..P {
+                    s.w[l] = flush_weight(s.w[l] * inv[l]); // eq. 12
+                    acc[l] += s.w[l] * at(inputs, s.input[l]);
+                }
+            }
+        } else {
+            for s in p.block(b) {
+                for l in 0..P {
+                    acc[l] += s.w[l] * at(inputs, s.input[l]);
+                }
+            }
+        }
+        store16(z, b, &acc);
+    }
+}
+
+/// `x[i]`, 0 past the end (indices are valid by construction; this keeps panics out).
+#[inline(always)]
+fn at(x: &[f32], i: u32) -> f32 {
+    x.get(i as usize).copied().unwrap_or(0.0)
+}
+
+/// Eq. 24 and the column sums on the packed layout, after the previous step's eq. 14
+/// when `trace` is given: as `projection::learn_in` (which prepares `sc` and inverts the
+/// sums), lane by lane. `c` holds `(1-κ)·I_i` of the pending trace, per input.
+#[inline(always)]
+pub(crate) fn learn<const TRACE: bool>(
+    p: &mut Packed,
+    c: &[f32],
+    g: &[f32],
+    kappa: f32,
+    clean: bool,
+    sc: &mut LearnScratch,
+) {
+    for b in 0..p.nb() {
+        let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
+        let g = if TRACE { load16(g, b) } else { [0.0; P] };
+        let rows = p.block_mut(b);
+        let s = if clean && cut.iter().all(|&x| x <= TRACE_FLOOR) {
+            learn_block::<TRACE, false>(rows, c, &g, kappa, &rate, &cut)
+        } else {
+            learn_block::<TRACE, true>(rows, c, &g, kappa, &rate, &cut)
+        };
+        store16(sc.colsum_mut(), b, &s);
+    }
+}
+
+/// One block of [`learn`]; returns its column sums (`projection::learn_block`).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // lanes index several arrays
+fn learn_block<const TRACE: bool, const CUT: bool>(
+    rows: &mut [Slot],
+    c: &[f32],
+    g: &[f32; P],
+    kappa: f32,
+    rate: &[f32; P],
+    cut: &[f32; P],
+) -> [f32; P] {
+    let mut sum = [0.0f32; P];
+    for s in rows {
+        for l in 0..P {
+            if TRACE {
+                let ci = at(c, s.input[l]);
+                s.e[l] = eligibility::trace(s.e[l], ci, g[l], s.w[l], kappa); // eq. 14
+            }
+            let e = if CUT {
+                significant(s.e[l], cut[l])
+            } else {
+                s.e[l]
+            };
+            s.w[l] = (s.w[l] + rate[l] * e).max(0.0); // eq. 24
+            sum[l] += s.w[l];
+        }
+    }
+    sum
+}

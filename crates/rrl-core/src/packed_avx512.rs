@@ -1,0 +1,209 @@
+//! The two passes of the packed layout (`packed`) written for AVX-512, for up to 32
+//! inputs: each lane's input is taken from the inputs held in two registers with one
+//! permute (`vpermt2ps`), where the portable passes index memory (a gather).
+//!
+//! The arithmetic is that of `packed::net_input` and `packed::learn`, operation for
+//! operation: the same products, sums, flushes and cut-offs in the same order, with
+//! no fused multiply-add. Tests compare the two bit for bit on random blocks, and
+//! `simd`'s test compares whole runs across kernels.
+#![allow(unsafe_code)]
+
+use core::arch::x86_64::{
+    __m512, __m512i, _CMP_LT_OQ, _mm512_abs_ps, _mm512_add_ps, _mm512_cmp_ps_mask,
+    _mm512_load_epi32, _mm512_load_ps, _mm512_loadu_ps, _mm512_mask_mov_ps, _mm512_max_ps,
+    _mm512_mul_ps, _mm512_permutex2var_ps, _mm512_set1_ps, _mm512_setzero_ps, _mm512_store_ps,
+    _mm512_storeu_ps,
+};
+
+use crate::eligibility::TRACE_FLOOR;
+use crate::packed::{P, Packed, Slot, load16, store16};
+use crate::projection::LearnScratch;
+use crate::simd::Kernel;
+
+/// Inputs a table of two registers holds.
+pub(crate) const MAX_INPUTS: usize = 32;
+
+/// `x` (at most 32 values) as two registers, zero-padded.
+#[target_feature(enable = "avx512f")]
+fn table(x: &[f32]) -> (__m512, __m512) {
+    let mut t = [0.0f32; MAX_INPUTS];
+    let n = x.len().min(MAX_INPUTS);
+    t[..n].copy_from_slice(&x[..n]);
+    // SAFETY: `t` holds 32 f32, so both 16-lane loads are in bounds.
+    unsafe {
+        (
+            _mm512_loadu_ps(t.as_ptr()),
+            _mm512_loadu_ps(t.as_ptr().add(P)),
+        )
+    }
+}
+
+/// A 16-lane vector from an array.
+#[target_feature(enable = "avx512f")]
+fn vec16(a: &[f32; P]) -> __m512 {
+    // SAFETY: `a` holds 16 f32.
+    unsafe { _mm512_loadu_ps(a.as_ptr()) }
+}
+
+/// The slot's W, e and input indices.
+#[target_feature(enable = "avx512f")]
+fn load_slot(s: &Slot) -> (__m512, __m512, __m512i) {
+    // SAFETY: `Slot` is 64-byte aligned and its three arrays are 64 bytes each, at
+    // offsets 0, 64 and 128, so each aligned 64-byte load is in bounds and aligned.
+    unsafe {
+        (
+            _mm512_load_ps(s.w.as_ptr()),
+            _mm512_load_ps(s.e.as_ptr()),
+            _mm512_load_epi32(s.input.as_ptr().cast()),
+        )
+    }
+}
+
+/// `flush` (`|x| < 2^-100` → 0) when `abs`, else `flush_weight` (`x < 2^-100` → 0).
+#[target_feature(enable = "avx512f")]
+fn flushed(x: __m512, below: __m512, abs: bool) -> __m512 {
+    let m = if abs { _mm512_abs_ps(x) } else { x };
+    let small = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(m, below);
+    _mm512_mask_mov_ps(x, small, _mm512_setzero_ps())
+}
+
+/// Whether the passes here can run: the AVX-512 kernel, and the inputs fit the table.
+#[inline(always)]
+pub(crate) fn usable(k: Kernel, p: &Packed) -> bool {
+    k.has_avx512() && p.n_in() <= MAX_INPUTS
+}
+
+/// `packed::net_input` through [`net_input`] when [`usable`]; returns whether it ran.
+#[inline(always)]
+pub(crate) fn try_net_input(
+    k: Kernel,
+    p: &mut Packed,
+    inv: Option<&[f32]>,
+    inputs: &[f32],
+    z: &mut [f32],
+) -> bool {
+    let ok = usable(k, p);
+    if ok {
+        // SAFETY: the kernel is AVX-512 only when the CPU has AVX-512 F (`Kernel::detect`).
+        unsafe { net_input(p, inv, inputs, z) };
+    }
+    ok
+}
+
+/// `packed::learn` through [`learn`] when [`usable`]; returns whether it ran.
+#[inline(always)]
+pub(crate) fn try_learn(
+    k: Kernel,
+    p: &mut Packed,
+    trace: bool,
+    c: &[f32],
+    g: &[f32],
+    kappa: f32,
+    sc: &mut LearnScratch,
+) -> bool {
+    let ok = usable(k, p);
+    // SAFETY: as in `try_net_input`. The trace leaves e clean (`projection::learn_in`).
+    match (ok, trace) {
+        (true, true) => unsafe { learn::<true>(p, c, g, kappa, true, sc) },
+        (true, false) => unsafe { learn::<false>(p, c, g, kappa, false, sc) },
+        _ => {}
+    }
+    ok
+}
+
+/// `packed::net_input` for at most [`MAX_INPUTS`] inputs (callers check).
+#[target_feature(enable = "avx512f")]
+fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
+    let (lo, hi) = table(inputs);
+    let floor = _mm512_set1_ps(TRACE_FLOOR);
+    for b in 0..p.nb() {
+        let mut acc = _mm512_setzero_ps();
+        let inv_b = inv.map(|v| vec16(&load16(v, b)));
+        for s in p.block_mut(b) {
+            let (mut w, _, idx) = load_slot(s);
+            if let Some(inv_b) = inv_b {
+                w = flushed(_mm512_mul_ps(w, inv_b), floor, false); // eq. 12
+                // SAFETY: aligned and in bounds, as in `load_slot`.
+                unsafe { _mm512_store_ps(s.w.as_mut_ptr(), w) };
+            }
+            let x = _mm512_permutex2var_ps(lo, idx, hi);
+            acc = _mm512_add_ps(acc, _mm512_mul_ps(w, x)); // eq. 1
+        }
+        let mut out = [0.0f32; P];
+        // SAFETY: `out` holds 16 f32.
+        unsafe { _mm512_storeu_ps(out.as_mut_ptr(), acc) };
+        store16(z, b, &out);
+    }
+}
+
+/// `packed::learn` for at most [`MAX_INPUTS`] inputs (callers check); `c` holds
+/// `(1-κ)·I_i` of the pending trace.
+#[target_feature(enable = "avx512f")]
+fn learn<const TRACE: bool>(
+    p: &mut Packed,
+    c: &[f32],
+    g: &[f32],
+    kappa: f32,
+    clean: bool,
+    sc: &mut LearnScratch,
+) {
+    let (lo, hi) = table(c);
+    for b in 0..p.nb() {
+        let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
+        let skip_cut = clean && cut.iter().all(|&x| x <= TRACE_FLOOR);
+        let g_b = if TRACE { load16(g, b) } else { [0.0; P] };
+        let v = Block {
+            lo,
+            hi,
+            g: vec16(&g_b),
+            rate: vec16(&rate),
+            cut: vec16(&cut),
+            kappa: _mm512_set1_ps(kappa),
+        };
+        let rows = p.block_mut(b);
+        let sum = if skip_cut {
+            learn_block::<TRACE, false>(rows, &v)
+        } else {
+            learn_block::<TRACE, true>(rows, &v)
+        };
+        let mut out = [0.0f32; P];
+        // SAFETY: `out` holds 16 f32.
+        unsafe { _mm512_storeu_ps(out.as_mut_ptr(), sum) };
+        store16(sc.colsum_mut(), b, &out);
+    }
+}
+
+/// The per-block values of [`learn`], in registers.
+struct Block {
+    lo: __m512,
+    hi: __m512,
+    g: __m512,
+    rate: __m512,
+    cut: __m512,
+    kappa: __m512,
+}
+
+/// One block of [`learn`]: `packed::learn_block`, register by register.
+#[target_feature(enable = "avx512f")]
+fn learn_block<const TRACE: bool, const CUT: bool>(rows: &mut [Slot], v: &Block) -> __m512 {
+    let floor = _mm512_set1_ps(TRACE_FLOOR);
+    let zero = _mm512_setzero_ps();
+    let mut sum = zero;
+    for s in rows {
+        let (w, mut e, idx) = load_slot(s);
+        if TRACE {
+            // eq. 14: flush(κ·e + (c_i·G_j)·W_ij)
+            let ci = _mm512_permutex2var_ps(v.lo, idx, v.hi);
+            let t = _mm512_mul_ps(_mm512_mul_ps(ci, v.g), w);
+            e = flushed(_mm512_add_ps(_mm512_mul_ps(v.kappa, e), t), floor, true);
+            // SAFETY: aligned and in bounds, as in `load_slot`.
+            unsafe { _mm512_store_ps(s.e.as_mut_ptr(), e) };
+        }
+        let e_used = if CUT { flushed(e, v.cut, true) } else { e }; // `significant`
+        let w = _mm512_max_ps(_mm512_add_ps(w, _mm512_mul_ps(v.rate, e_used)), zero); // eq. 24
+        // SAFETY: as above.
+        unsafe { _mm512_store_ps(s.w.as_mut_ptr(), w) };
+        sum = _mm512_add_ps(sum, w);
+    }
+    sum
+}

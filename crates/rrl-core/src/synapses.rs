@@ -1,0 +1,332 @@
+//! W and e (inputs → features) in the layout the step runs fastest with, and the
+//! passes of eq. 1, 12, 14 and 24 over them.
+//!
+//! Two layouts give the same bits (each module says why): dense aligned blocks
+//! (`blocks`, every input-feature pair) and packed (`packed`, only the synapses on the
+//! mask). Which one a network uses is chosen once, when it is built, by [`Layout::choose`]
+//! from what BENCHMARKS.md measured; results never depend on the choice.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::blocks::Blocked;
+use crate::eligibility::{Trace, flush_weight};
+use crate::packed::{self, P, Packed};
+use crate::projection::{self, LearnScratch};
+use crate::simd::Kernel;
+
+/// How W and e are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// Every input-feature pair, zeros off the mask, in aligned blocks of 64 features.
+    Dense,
+    /// Only the synapses on the mask, in blocks of 16 features.
+    Packed,
+}
+
+impl Layout {
+    /// The faster layout for this kernel and mask (`slots` is the packed layout's size
+    /// in rows of 16, `pairs` the dense one's): packed when AVX-512 can take its inputs
+    /// from registers (at most 32 inputs), or when it holds under 40% of the dense pairs
+    /// (then even its gathers win; BENCHMARKS.md). With `std`, `RRL_LAYOUT=dense|packed`
+    /// overrides it (for benchmarks and bug reports).
+    fn choose(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
+        #[cfg(feature = "std")]
+        match std::env::var("RRL_LAYOUT").as_deref() {
+            Ok("dense") => return Layout::Dense,
+            Ok("packed") => return Layout::Packed,
+            _ => {}
+        }
+        Self::by_measurement(kernel, n_in, slots, pairs)
+    }
+
+    /// [`Layout::choose`] without the override.
+    fn by_measurement(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
+        let registers = kernel.has_avx512() && n_in <= MAX_TABLE;
+        if registers || slots * P * 10 < pairs * 4 {
+            Layout::Packed
+        } else {
+            Layout::Dense
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+const MAX_TABLE: usize = crate::packed_avx512::MAX_INPUTS;
+#[cfg(not(target_arch = "x86_64"))]
+const MAX_TABLE: usize = 0;
+
+#[cfg(target_arch = "x86_64")]
+use crate::packed_avx512::{try_learn as fast_learn, try_net_input as fast_net_input};
+
+/// No register-table passes off x86-64: the portable ones run.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn fast_net_input(_: Kernel, _: &mut Packed, _: Option<&[f32]>, _: &[f32], _: &mut [f32]) -> bool {
+    false
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn fast_learn(
+    _: Kernel,
+    _: &mut Packed,
+    _: bool,
+    _: &[f32],
+    _: &[f32],
+    _: f32,
+    _: &mut LearnScratch,
+) -> bool {
+    false
+}
+
+/// W and e, in one of the two layouts.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Synapses {
+    Dense {
+        w: Blocked,
+        e: Blocked,
+    },
+    /// With scratch for `(1-κ)·I_i` of the pending trace.
+    Packed {
+        p: Packed,
+        c: Vec<f32>,
+    },
+}
+
+impl Synapses {
+    /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask, in the layout chosen for
+    /// `kernel`.
+    pub(crate) fn new(w: &[f32], e: &[f32], mask: &[bool], n_in: usize, kernel: Kernel) -> Self {
+        let n_feat = w.len() / n_in.max(1);
+        let p = Packed::from_dense(w, e, mask, n_in);
+        let pairs = n_in * n_feat.div_ceil(crate::blocks::L) * crate::blocks::L;
+        match Layout::choose(kernel, n_in, p.n_slots(), pairs) {
+            Layout::Packed => Self::packed(p),
+            Layout::Dense => Self::dense(w, e, n_in),
+        }
+    }
+
+    /// The same, in the given layout.
+    #[cfg(test)]
+    pub(crate) fn new_in(layout: Layout, w: &[f32], e: &[f32], mask: &[bool], n_in: usize) -> Self {
+        match layout {
+            Layout::Packed => Self::packed(Packed::from_dense(w, e, mask, n_in)),
+            Layout::Dense => Self::dense(w, e, n_in),
+        }
+    }
+
+    fn packed(p: Packed) -> Self {
+        let c = vec![0.0; p.n_in()];
+        Synapses::Packed { p, c }
+    }
+
+    fn dense(w: &[f32], e: &[f32], n_in: usize) -> Self {
+        let n_feat = w.len() / n_in.max(1);
+        Synapses::Dense {
+            w: Blocked::from_rows(w, n_in, n_feat),
+            e: Blocked::from_rows(e, n_in, n_feat),
+        }
+    }
+
+    pub(crate) fn layout(&self) -> Layout {
+        match self {
+            Synapses::Dense { .. } => Layout::Dense,
+            Synapses::Packed { .. } => Layout::Packed,
+        }
+    }
+
+    /// Eq. 1 without the noise, after the previous step's eq. 12 when `inv` is given.
+    #[inline(always)]
+    pub(crate) fn net_input(&mut self, k: Kernel, inv: Option<&[f32]>, x: &[f32], z: &mut [f32]) {
+        match self {
+            Synapses::Dense { w, .. } => projection::net_input(w, inv, x, z),
+            Synapses::Packed { p, .. } => {
+                if !fast_net_input(k, p, inv, x, z) {
+                    packed::net_input(p, inv, x, z)
+                }
+            }
+        }
+    }
+
+    /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
+    /// given, as `projection::learn_in`; returns whether a column summed to 0.
+    #[inline(always)]
+    pub(crate) fn learn(
+        &mut self,
+        k: Kernel,
+        trace: Option<Trace<'_>>,
+        m: &[f32],
+        alpha_r: f32,
+        sc: &mut LearnScratch,
+    ) -> bool {
+        let (p, c) = match self {
+            Synapses::Dense { w, e } => {
+                return projection::learn_in(w, e, trace, false, m, alpha_r, sc);
+            }
+            Synapses::Packed { p, c } => (p, c),
+        };
+        sc.prepare(m, alpha_r);
+        let (g, kappa): (&[f32], f32) = trace.map_or((&[], 0.0), |t| (t.g, t.kappa));
+        if let Some(t) = trace {
+            for (ci, &x) in c.iter_mut().zip(t.inputs) {
+                *ci = (1.0 - t.kappa) * x;
+            }
+        }
+        if !fast_learn(k, p, trace.is_some(), c, g, kappa, sc) {
+            // The trace leaves e clean (`projection::learn_in`).
+            match trace {
+                Some(_) => packed::learn::<true>(p, c, g, kappa, true, sc),
+                None => packed::learn::<false>(p, c, g, kappa, false, sc),
+            }
+        }
+        projection::finish(sc)
+    }
+
+    /// Eq. 12 at once, for a step in which a column summed to 0: `W ← flush(W·(1/s_j))`
+    /// and the empty columns reset to `1/b_j` on the mask.
+    #[cold]
+    pub(crate) fn normalize(&mut self, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
+        match self {
+            Synapses::Dense { w, .. } => projection::normalize_in(w, mask, fan, sc),
+            Synapses::Packed { p, .. } => {
+                let inv = sc.inverse();
+                for b in 0..p.nb() {
+                    let inv_b = packed::load16(inv, b);
+                    for s in p.block_mut(b) {
+                        for (wij, &v) in s.w.iter_mut().zip(&inv_b) {
+                            *wij = flush_weight(*wij * v);
+                        }
+                    }
+                }
+                p.reset_empty(inv);
+            }
+        }
+    }
+
+    /// W and e as SPEC 1.1 stores them, with what is pending applied.
+    pub(crate) fn write_dense(
+        &self,
+        inv: Option<&[f32]>,
+        trace: Option<Trace<'_>>,
+        w_out: &mut [f32],
+        e_out: &mut [f32],
+    ) {
+        match self {
+            Synapses::Dense { w, e } => {
+                crate::deferred::write_dense(w, e, inv, trace, w_out, e_out)
+            }
+            Synapses::Packed { p, .. } => p.write_dense(inv, trace, w_out, e_out),
+        }
+    }
+
+    /// Every e 0 (`reset_traces`).
+    pub(crate) fn reset_traces(&mut self) {
+        match self {
+            Synapses::Dense { e, .. } => e.fill_zero(),
+            Synapses::Packed { p, .. } => p.fill_zero_traces(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eligibility::flush;
+    use crate::rng::NoiseRng;
+
+    /// One round of every pass on both layouts and every kernel: net input with and
+    /// without a pending scale, eq. 24 with and without a pending trace, rates that
+    /// empty some columns (the reset), and the dense write-back. Returns all the bits.
+    fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> Vec<u32> {
+        let n_feat = 70;
+        let mut rng = NoiseRng::seed_from_u64(seed);
+        let mask: Vec<bool> = (0..n_in * n_feat).map(|_| rng.bernoulli(0.3)).collect();
+        let mut fan = vec![0u32; n_feat];
+        for (idx, _) in mask.iter().enumerate().filter(|(_, on)| **on) {
+            fan[idx % n_feat] += 1;
+        }
+        let on = |idx: usize, v: f32| if mask[idx] { v } else { 0.0 };
+        let w: Vec<f32> = (0..mask.len()).map(|i| on(i, rng.unit())).collect();
+        let e: Vec<f32> = (0..mask.len())
+            .map(|i| on(i, flush(rng.symmetric(1.0) * [1.0, 1e-29][rng.index(2)])))
+            .collect();
+        let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in);
+        let mut sc = LearnScratch::new(n_feat);
+        let m: Vec<f32> = (0..n_feat)
+            .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
+            .collect();
+        let g: Vec<f32> = (0..n_feat)
+            .map(|_| rng.unit() * f32::from(u8::from(rng.bernoulli(0.5))))
+            .collect();
+        let (mut out, mut pending) = (Vec::new(), false);
+        for round in 0..6 {
+            let x: Vec<f32> = (0..n_in).map(|_| rng.symmetric(2.0)).collect();
+            let mut z = vec![0.0; n_feat];
+            let inv = pending.then(|| sc.inverse().to_vec());
+            syn.net_input(k, inv.as_deref(), &x, &mut z);
+            let trace = (round % 2 == 1).then_some(Trace {
+                inputs: &x,
+                g: &g,
+                kappa: 0.37,
+            });
+            let alpha_r = [0.05, -40.0, 1e-12][round % 3];
+            // As the step does: eq. 12's scale is left pending unless a column emptied.
+            pending = !syn.learn(k, trace, &m, alpha_r, &mut sc);
+            if !pending {
+                syn.normalize(&mask, &fan, &sc);
+                out.push(u32::MAX); // marks a reset
+            }
+            let (mut wd, mut ed) = (vec![9.0; mask.len()], vec![9.0; mask.len()]);
+            // The write-back with this step's work pending (its scale, and a trace over
+            // `x` and `g` as the step would leave it).
+            let inv = pending.then(|| sc.inverse());
+            let next = Trace {
+                inputs: &x,
+                g: &g,
+                kappa: 0.37,
+            };
+            syn.write_dense(inv, Some(next), &mut wd, &mut ed);
+            out.extend(
+                z.iter()
+                    .chain(&wd)
+                    .chain(&ed)
+                    .chain(sc.inverse())
+                    .map(|v| v.to_bits()),
+            );
+        }
+        out
+    }
+
+    #[test]
+    fn both_layouts_give_the_same_bits_under_every_kernel() {
+        let mut resets = 0;
+        for (n_in, seed) in [(2, 1), (5, 1), (22, 2), (32, 3), (40, 4)] {
+            let dense = passes(Layout::Dense, Kernel::Portable, n_in, seed);
+            resets += dense.iter().filter(|&&b| b == u32::MAX).count();
+            for k in Kernel::available() {
+                for layout in [Layout::Dense, Layout::Packed] {
+                    let same = passes(layout, k, n_in, seed) == dense;
+                    assert!(same, "{layout:?} under {k:?} differs, {n_in} inputs");
+                }
+            }
+        }
+        assert!(resets > 0, "no column emptied: the reset was not tested");
+    }
+
+    #[test]
+    fn the_choice_follows_the_measurements() {
+        let choose = Layout::by_measurement;
+        assert_eq!(choose(Kernel::Portable, 22, 190, 22 * 256), Layout::Dense);
+        assert_eq!(choose(Kernel::Portable, 200, 100, 200 * 64), Layout::Packed);
+        for k in Kernel::available() {
+            let packed = if k.has_avx512() {
+                Layout::Packed
+            } else {
+                Layout::Dense
+            };
+            assert_eq!(choose(k, 22, 190, 22 * 256), packed);
+            assert_eq!(choose(k, 33, 300, 33 * 256), Layout::Dense);
+        }
+    }
+}
