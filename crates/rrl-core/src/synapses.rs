@@ -27,9 +27,9 @@ pub enum Layout {
 impl Layout {
     /// The faster layout for this kernel and mask (`slots` is the packed layout's size
     /// in rows of 16, `pairs` the dense one's): packed when AVX-512 can take its inputs
-    /// from registers (at most 32 inputs), or when it holds under 40% of the dense pairs
-    /// (then even its gathers win; BENCHMARKS.md). With `std`, `RRL_LAYOUT=dense|packed`
-    /// overrides it (for benchmarks and bug reports).
+    /// from registers (at most 32 inputs), or when it holds few enough of the dense pairs
+    /// that even its gathers win ([`Layout::gather_break_even`]). With `std`,
+    /// `RRL_LAYOUT=dense|packed` overrides it (for benchmarks and bug reports).
     fn choose(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
         #[cfg(feature = "std")]
         match std::env::var("RRL_LAYOUT").as_deref() {
@@ -40,10 +40,24 @@ impl Layout {
         Self::by_measurement(kernel, n_in, slots, pairs)
     }
 
+    /// The fraction of the dense pairs, in percent, below which the packed layout with
+    /// gathers beats the dense one: measured at 100 inputs × 1,000 features for
+    /// `p_in` 0.05-0.35 (BENCHMARKS.md, "Packed or dense"); the three kernels' gathers
+    /// differ (AVX-512 has a gather instruction, AVX2 a slower one, SSE2 none).
+    fn gather_break_even(kernel: Kernel) -> usize {
+        match kernel {
+            Kernel::Portable => 20,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => 12,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => 25,
+        }
+    }
+
     /// [`Layout::choose`] without the override.
     fn by_measurement(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
         let registers = kernel.has_avx512() && n_in <= MAX_TABLE;
-        if registers || slots * P * 10 < pairs * 4 {
+        if registers || slots * P * 100 < pairs * Self::gather_break_even(kernel) {
             Layout::Packed
         } else {
             Layout::Dense
@@ -318,7 +332,8 @@ mod tests {
     fn the_choice_follows_the_measurements() {
         let choose = Layout::by_measurement;
         assert_eq!(choose(Kernel::Portable, 22, 190, 22 * 256), Layout::Dense);
-        assert_eq!(choose(Kernel::Portable, 200, 100, 200 * 64), Layout::Packed);
+        assert_eq!(choose(Kernel::Portable, 200, 100, 200 * 64), Layout::Packed); // 12.5%
+        assert_eq!(choose(Kernel::Portable, 200, 200, 200 * 64), Layout::Dense); // 25%
         for k in Kernel::available() {
             let packed = if k.has_avx512() {
                 Layout::Packed
