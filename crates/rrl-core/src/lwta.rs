@@ -5,7 +5,8 @@
 //! (van Herk / Gil-Werman: block-wise prefix and suffix maxima), so the competition
 //! costs O(n_feat), not O(n_feat·N).
 
-/// Scratch for [`window_max`]: three buffers of `n_feat + 2·r_max` values.
+/// Scratch for [`window_max`]: three buffers of `n_feat` (rounded up to whole blocks of
+/// [`shifted_max`]) `+ 2·r_max` values.
 #[derive(Debug, Clone)]
 pub(crate) struct WindowScratch {
     padded: alloc::vec::Vec<f32>,
@@ -15,7 +16,7 @@ pub(crate) struct WindowScratch {
 
 impl WindowScratch {
     pub(crate) fn new(n_feat: usize, r_max: usize) -> Self {
-        let len = n_feat + 2 * r_max;
+        let len = n_feat.div_ceil(LANES) * LANES + 2 * r_max;
         let v = alloc::vec![0.0; len];
         Self {
             padded: v.clone(),
@@ -46,34 +47,33 @@ const SHORT_REACH: usize = 8;
 #[inline(always)]
 fn shifted_max(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     let n = x.len();
-    let p = &mut s.padded[..n + 2 * r];
+    let nb = n.div_ceil(LANES);
+    // Zeros before the field and after it, up to the end of the last block's window.
+    let p = &mut s.padded[..nb * LANES + 2 * r];
     p[..r].fill(0.0);
     p[r..r + n].copy_from_slice(x);
     p[r + n..].fill(0.0);
     // Blocks of LANES outputs kept in registers over all 2r+1 shifts: one store per
-    // output instead of one per shift.
-    let (blocks, tail) = out.as_chunks_mut::<LANES>();
-    for (b, o) in blocks.iter_mut().enumerate() {
+    // output instead of one per shift, and LANES/16 independent maxima in flight.
+    for b in 0..nb {
         let j0 = b * LANES;
-        let mut acc: [f32; LANES] = p[j0..j0 + LANES].try_into().unwrap();
+        let win = &p[j0..j0 + LANES + 2 * r];
+        let mut acc: [f32; LANES] = win[..LANES].try_into().unwrap();
         for shift in 1..=2 * r {
-            let row: &[f32; LANES] = p[j0 + shift..j0 + shift + LANES].try_into().unwrap();
+            let row: &[f32; LANES] = win[shift..shift + LANES].try_into().unwrap();
             for (a, &v) in acc.iter_mut().zip(row) {
                 *a = larger(*a, v);
             }
         }
-        *o = acc;
-    }
-    let j0 = n - tail.len();
-    for (j, o) in tail.iter_mut().enumerate() {
-        *o = p[j0 + j..=j0 + j + 2 * r]
-            .iter()
-            .fold(0.0, |a, &v| larger(a, v));
+        match out.get_mut(j0..j0 + LANES) {
+            Some(o) => o.copy_from_slice(&acc),
+            None => out[j0..].copy_from_slice(&acc[..n - j0]),
+        }
     }
 }
 
 /// Outputs per block of [`shifted_max`].
-const LANES: usize = 16;
+const LANES: usize = 64;
 
 /// `max(a, b)` for finite inputs, as one compare-and-select (`f32::max` also handles
 /// NaN, which costs extra instructions; no NaN reaches the competition). Which of two
