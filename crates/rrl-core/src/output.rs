@@ -109,8 +109,9 @@ impl Output {
     /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`projection`).
     #[inline(always)]
     pub(crate) fn learn(&mut self, m: &[f32], alpha_r: f32, fan: &[u32], sc: &mut LearnScratch) {
-        projection::learn_in(&mut self.w, &mut self.e, None, self.clean, m, alpha_r, sc);
-        projection::normalize_in(&mut self.w, &self.mask, fan, sc);
+        let empty =
+            projection::learn_in(&mut self.w, &mut self.e, None, self.clean, m, alpha_r, sc);
+        projection::normalize_in(&mut self.w, &self.mask, fan, sc, empty);
     }
 
     /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'),

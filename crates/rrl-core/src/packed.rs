@@ -251,7 +251,7 @@ pub(crate) fn learn<const TRACE: bool>(
         let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
         let g = if TRACE { load16(g, b) } else { [0.0; P] };
         let rows = p.block_mut(b);
-        let s = if clean && cut.iter().all(|&x| x <= TRACE_FLOOR) {
+        let s = if sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR) {
             learn_block::<TRACE, false>(rows, c, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, c, &g, kappa, &rate, &cut)

@@ -150,7 +150,7 @@ fn learn<const TRACE: bool>(
     let (lo, hi) = table(c);
     for b in 0..p.nb() {
         let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
-        let skip_cut = clean && cut.iter().all(|&x| x <= TRACE_FLOOR);
+        let skip_cut = sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR);
         let g_b = if TRACE { load16(g, b) } else { [0.0; P] };
         let v = Block {
             lo,

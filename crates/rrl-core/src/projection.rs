@@ -133,6 +133,8 @@ pub(crate) struct LearnScratch {
     colsum: Vec<f32>,
     /// Features (the length before the padding).
     n: usize,
+    /// Set by [`LearnScratch::prepare`]: see [`LearnScratch::no_cut`].
+    no_cut: bool,
 }
 
 impl LearnScratch {
@@ -143,6 +145,7 @@ impl LearnScratch {
             cut: vec![0.0; padded],
             colsum: vec![0.0; padded],
             n: n_feat,
+            no_cut: false,
         }
     }
 
@@ -167,16 +170,36 @@ impl LearnScratch {
         &mut self.colsum
     }
 
-    pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32) {
-        for ((a, c), &mj) in self.rate.iter_mut().zip(self.cut.iter_mut()).zip(m) {
+    /// Whether every block may skip the cut-off of [`significant`] (see [`learn_block`]);
+    /// the cut-offs are then not computed.
+    pub(crate) fn no_cut(&self) -> bool {
+        self.no_cut
+    }
+
+    /// The rates a_j = (α·R')·M_j, and the cut-offs 2^-126/|a_j| unless `clean` (every e
+    /// 0 or at least 2^-100 in magnitude) and every |a_j| ≥ 2^-26: then every cut-off is at
+    /// most 2^-100 (2^-126/2^-26 = 2^-100 exactly, and rounding is monotone), so no block
+    /// reads them, and one division per feature is saved.
+    pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32, clean: bool) {
+        let mut large = true;
+        for (a, &mj) in self.rate.iter_mut().zip(m) {
             *a = alpha_r * mj;
-            *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
+            large &= a.abs() >= LARGE_RATE;
+        }
+        self.no_cut = clean && large;
+        if !self.no_cut {
+            for (c, &a) in self.cut.iter_mut().zip(&self.rate[..self.n]) {
+                *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
+            }
         }
     }
 }
 
 /// The smallest normal f32, 2^-126.
 const SUBNORMAL: f32 = f32::MIN_POSITIVE;
+
+/// 2^-26: a rate at least this large has a cut-off of at most 2^-100.
+const LARGE_RATE: f32 = f32::from_bits((127 - 26) << 23);
 
 /// `e`, or 0 when `|a·e|` would be below 2^-126 (`cut = 2^-126/|a|`).
 ///
@@ -211,7 +234,7 @@ pub(crate) fn learn_in(
     alpha_r: f32,
     sc: &mut LearnScratch,
 ) -> bool {
-    sc.prepare(m, alpha_r);
+    sc.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
     match trace {
         None => learn_k::<false>(w, e, None, clean, sc),
         t => learn_k::<true>(w, e, t, true, sc), // the trace leaves e clean
@@ -240,7 +263,7 @@ fn learn_k<const TRACE: bool>(
         let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
         let g = if TRACE { load(g, b) } else { [0.0; L] };
         let rows = w.column_mut(b).zip(e.column_mut(b));
-        let s = if clean && cut.iter().all(|&c| c <= TRACE_FLOOR) {
+        let s = if sc.no_cut() || clean && cut.iter().all(|&c| c <= TRACE_FLOOR) {
             learn_block::<TRACE, false>(rows, inputs, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
@@ -298,10 +321,17 @@ fn invert(sums: &mut [f32]) -> bool {
     any_zero
 }
 
-/// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and a
-/// column whose sum was 0 reset to `1/b_j` on its mask (`mask` is `[rows, cols]`).
+/// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and,
+/// when `empty` (some column summed to 0, as [`learn_in`] returned), those columns reset
+/// to `1/b_j` on their mask (`mask` is `[rows, cols]`).
 #[inline(always)]
-pub(crate) fn normalize_in(w: &mut Blocked, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
+pub(crate) fn normalize_in(
+    w: &mut Blocked,
+    mask: &[bool],
+    fan: &[u32],
+    sc: &LearnScratch,
+    empty: bool,
+) {
     for b in 0..w.nb() {
         let inv_b = load(&sc.colsum, b);
         for w_b in w.column_mut(b) {
@@ -310,9 +340,8 @@ pub(crate) fn normalize_in(w: &mut Blocked, mask: &[bool], fan: &[u32], sc: &Lea
             }
         }
     }
-    let inv = &sc.colsum[..sc.n];
-    if inv.contains(&0.0) {
-        reset_empty(w, mask, fan, inv);
+    if empty {
+        reset_empty(w, mask, fan, &sc.colsum[..sc.n]);
     }
 }
 
@@ -354,12 +383,15 @@ mod tests {
             let w_dense: Vec<f32> = (0..rows * cols)
                 .map(|_| flush(pick(&mut rng, TRACE_FLOOR).abs()))
                 .collect();
-            // Half the rounds with every M_j large (the skip applies), half with some
-            // columns all but frozen (it must not, in their blocks).
+            // A third of the rounds with every M_j large (the skip applies), the others
+            // with some columns all but frozen (it must not, in their blocks).
             let m: Vec<f32> = (0..cols)
-                .map(|_| match (round % 2, rng.index(3)) {
+                .map(|_| match (round % 3, rng.index(4)) {
                     (1, 0) => 1e-30,
                     (1, 1) => 1e-9,
+                    // a_j = 0.03·1e-7 ≈ 2^-28.3: cut-offs just above 2^-100, where
+                    // neither shortcut may skip the cut-off
+                    (2, 0 | 1) => 1e-7,
                     _ => 0.5 + 0.5 * rng.unit(),
                 })
                 .collect();

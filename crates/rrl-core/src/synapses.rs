@@ -180,7 +180,7 @@ impl Synapses {
             }
             Synapses::Packed { p, c } => (p, c),
         };
-        sc.prepare(m, alpha_r);
+        sc.prepare(m, alpha_r, trace.is_some()); // the trace leaves e clean
         let (g, kappa): (&[f32], f32) = trace.map_or((&[], 0.0), |t| (t.g, t.kappa));
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
@@ -202,7 +202,7 @@ impl Synapses {
     #[cold]
     pub(crate) fn normalize(&mut self, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
         match self {
-            Synapses::Dense { w, .. } => projection::normalize_in(w, mask, fan, sc),
+            Synapses::Dense { w, .. } => projection::normalize_in(w, mask, fan, sc, true),
             Synapses::Packed { p, .. } => {
                 let inv = sc.inverse();
                 for b in 0..p.nb() {
