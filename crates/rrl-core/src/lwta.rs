@@ -215,15 +215,22 @@ mod tests {
         x[lo..=hi].iter().fold(0.0f32, |a, &b| a.max(b))
     }
 
+    /// Reaches 0-19 (shifted copies up to 8, van Herk beyond) over random fields
+    /// shorter than a block, one block, and several with a tail.
     #[test]
     fn window_max_equals_the_naive_scan() {
-        let x: alloc::vec::Vec<f32> = (0..37).map(|i| ((i * 7919) % 13) as f32).collect();
-        for r in 0..12 {
-            let mut s = WindowScratch::new(x.len(), 12);
-            let mut out = alloc::vec![0.0; x.len()];
-            window_max(&x, r, &mut s, &mut out);
-            for (j, &o) in out.iter().enumerate() {
-                assert_eq!(o, naive_max(&x, r, j), "r={r} j={j}");
+        let mut rng = crate::rng::NoiseRng::seed_from_u64(3);
+        for n in [1, 5, 37, 64, 65, 250] {
+            let x: alloc::vec::Vec<f32> = (0..n)
+                .map(|_| if rng.bernoulli(0.3) { 0.0 } else { rng.unit() })
+                .collect();
+            for r in 0..20 {
+                let mut s = WindowScratch::new(x.len(), 19);
+                let mut out = alloc::vec![0.0; x.len()];
+                window_max(&x, r, &mut s, &mut out);
+                for (j, &o) in out.iter().enumerate() {
+                    assert_eq!(o, naive_max(&x, r, j), "n={n} r={r} j={j}");
+                }
             }
         }
     }

@@ -180,6 +180,7 @@ impl LearnScratch {
     /// 0 or at least 2^-100 in magnitude) and every |a_j| ≥ 2^-26: then every cut-off is at
     /// most 2^-100 (2^-126/2^-26 = 2^-100 exactly, and rounding is monotone), so no block
     /// reads them, and one division per feature is saved.
+    #[inline(always)]
     pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32, clean: bool) {
         let mut large = true;
         for (a, &mj) in self.rate.iter_mut().zip(m) {
