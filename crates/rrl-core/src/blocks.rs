@@ -137,6 +137,12 @@ impl Blocked {
         &mut self.data[b * self.rows + r].0
     }
 
+    /// Block `b` of every row, as a slice (`rows` blocks).
+    #[inline(always)]
+    pub(crate) fn column_blocks(&self, b: usize) -> &[Block] {
+        &self.data[b * self.rows..(b + 1) * self.rows]
+    }
+
     /// Block `b` of every row, row by row (contiguous in memory).
     #[inline(always)]
     pub(crate) fn column(&self, b: usize) -> impl Iterator<Item = &[f32; L]> {

@@ -91,14 +91,19 @@ impl Output {
         }
     }
 
+    /// The votes for `K` actions (`K` = the rows of W'ᵀ): for each active j, the K
+    /// weights are read from the blocks of j's column, with one bounds check.
     #[inline(always)]
     fn votes_k<const K: usize>(&self, g: &[f32], act: &[u32], a: &mut [f32]) {
         let mut acc = [0.0f32; K];
         for &j in act {
             let j = j as usize;
-            let gj = g[j];
-            for (k, ak) in acc.iter_mut().enumerate() {
-                *ak += self.w.at(k, j) * gj;
+            let gj = g.get(j).copied().unwrap_or(0.0);
+            let Some(col) = self.w.column_blocks(j / L).first_chunk::<K>() else {
+                continue; // not reached: the column has K rows
+            };
+            for (ak, blk) in acc.iter_mut().zip(col) {
+                *ak += blk.0[j % L] * gj;
             }
         }
         a.copy_from_slice(&acc);
