@@ -107,6 +107,24 @@ def test_learning_keeps_the_spec_invariants() -> None:
     assert ((m > 0) & (m <= 1)).all()
 
 
+def test_both_layouts_give_the_same_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    """W and e stored dense or packed (RRL_LAYOUT) give the same actions and state bits."""
+    runs = []
+    for layout in ("dense", "packed"):
+        monkeypatch.setenv("RRL_LAYOUT", layout)
+        net = rrl.Network(seed=3)
+        assert net.layout == layout
+        rng = np.random.default_rng(0)
+        actions = [
+            net.step(rng.random(22, dtype=np.float32), 0.8 if t % 5 else -1.0) for t in range(300)
+        ]
+        runs.append((actions, net.state()))
+    (a0, s0), (a1, s1) = runs
+    assert a0 == a1
+    for key in s0:
+        np.testing.assert_array_equal(s0[key], s1[key], err_msg=key)
+
+
 def test_sizes_and_params_are_honoured() -> None:
     net = rrl.Network(n_inputs=5, n_features=30, n_actions=3, seed=0, alpha=0.2, lambda_=0.5)
     assert (net.n_inputs, net.n_features, net.n_actions) == (5, 30, 3)

@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Sequence
-from typing import Any, final
+from typing import Any, Literal, final
 
 import numpy as np
 import numpy.typing as npt
@@ -331,6 +331,8 @@ class Network:
         """M_j of eq. 23 for every feature."""
     @property
     def config(self) -> dict[str, Any]: ...
+    @property
+    def layout(self) -> Literal["dense", "packed"]: ...
     @property
     def seed(self) -> int | None: ...
     @property

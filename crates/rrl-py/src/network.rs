@@ -175,6 +175,17 @@ impl PyNetwork {
         config::to_dict(py, self.inner.config())
     }
 
+    /// How W and e are stored, `"dense"` or `"packed"`: chosen when the network is built
+    /// (by measurement, or by the environment variable `RRL_LAYOUT`); results never
+    /// depend on it.
+    #[getter]
+    fn layout(&self) -> &'static str {
+        match self.inner.layout() {
+            rrl_core::Layout::Dense => "dense",
+            rrl_core::Layout::Packed => "packed",
+        }
+    }
+
     /// The seed the network was built with (`None` when loaded from a checkpoint).
     #[getter]
     fn seed(&self) -> Option<u64> {
