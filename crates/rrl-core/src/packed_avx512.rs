@@ -9,10 +9,10 @@
 #![allow(unsafe_code)]
 
 use core::arch::x86_64::{
-    __m512, __m512i, _CMP_LT_OQ, _mm512_abs_ps, _mm512_add_ps, _mm512_cmp_ps_mask,
-    _mm512_load_epi32, _mm512_load_ps, _mm512_loadu_ps, _mm512_mask_mov_ps, _mm512_max_ps,
-    _mm512_mul_ps, _mm512_permutex2var_ps, _mm512_set1_ps, _mm512_setzero_ps, _mm512_store_ps,
-    _mm512_storeu_ps,
+    __m512, __m512i, _CMP_LT_OQ, _CMP_NLT_UQ, _mm512_abs_ps, _mm512_add_ps, _mm512_cmp_ps_mask,
+    _mm512_load_epi32, _mm512_load_ps, _mm512_loadu_ps, _mm512_mask_mov_ps, _mm512_maskz_mul_ps,
+    _mm512_max_ps, _mm512_mul_ps, _mm512_permutex2var_ps, _mm512_set1_ps, _mm512_setzero_ps,
+    _mm512_store_ps, _mm512_storeu_ps,
 };
 
 use crate::eligibility::TRACE_FLOOR;
@@ -199,8 +199,15 @@ fn learn_block<const TRACE: bool, const CUT: bool>(rows: &mut [Slot], v: &Block)
             // SAFETY: aligned and in bounds, as in `load_slot`.
             unsafe { _mm512_store_ps(s.e.as_mut_ptr(), e) };
         }
-        let e_used = if CUT { flushed(e, v.cut, true) } else { e }; // `significant`
-        let w = _mm512_max_ps(_mm512_add_ps(w, _mm512_mul_ps(v.rate, e_used)), zero); // eq. 24
+        // a_j·significant(e): with the cut-off, a product whose e is cut is +0 instead of
+        // a_j·(+0) = ±0, which leaves the sum w + product the same (w is never -0).
+        let step = if CUT {
+            let keep = _mm512_cmp_ps_mask::<_CMP_NLT_UQ>(_mm512_abs_ps(e), v.cut);
+            _mm512_maskz_mul_ps(keep, v.rate, e)
+        } else {
+            _mm512_mul_ps(v.rate, e)
+        };
+        let w = _mm512_max_ps(_mm512_add_ps(w, step), zero); // eq. 24
         // SAFETY: as above.
         unsafe { _mm512_store_ps(s.w.as_mut_ptr(), w) };
         sum = _mm512_add_ps(sum, w);
