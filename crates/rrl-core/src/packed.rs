@@ -63,6 +63,17 @@ impl Packed {
             fan: vec![0; n_feat],
             n_in,
         };
+        // Exactly the rows needed (pushing would leave up to half the capacity unused).
+        let fan_of = |j: usize| (0..n_in).filter(|&i| mask[i * n_feat + j]).count();
+        let rows: usize = (0..nb)
+            .map(|b| {
+                (b * P..n_feat.min(b * P + P))
+                    .map(fan_of)
+                    .max()
+                    .unwrap_or(0)
+            })
+            .sum();
+        p.slots.reserve_exact(rows);
         let mut lists: [Vec<u32>; P] = Default::default();
         for b in 0..nb {
             for (l, list) in lists.iter_mut().enumerate() {
@@ -86,6 +97,7 @@ impl Packed {
             }
             p.start.push(p.slots.len());
         }
+        debug_assert_eq!(p.slots.len(), rows);
         p
     }
 
