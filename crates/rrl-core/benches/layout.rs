@@ -31,7 +31,7 @@ fn built(kernel: &str, layout: &str, p_in: f32) -> Network {
         let r = if t.is_multiple_of(7) { -1.0 } else { 0.8 };
         net.step(&xs[t % xs.len()], Some(r)).expect("finite");
     }
-    assert_eq!(format!("{:?}", net.layout()).to_lowercase(), layout);
+    assert_eq!(net.layout().name(), layout);
     net
 }
 

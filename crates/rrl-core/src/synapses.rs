@@ -15,8 +15,9 @@ use crate::packed::{self, P, Packed};
 use crate::projection::{self, LearnScratch};
 use crate::simd::Kernel;
 
-/// How W and e are stored.
+/// How W and e are stored (`Network::layout`). Results never depend on it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Layout {
     /// Every input-feature pair, zeros off the mask, in aligned blocks of 64 features.
     Dense,
@@ -25,6 +26,14 @@ pub enum Layout {
 }
 
 impl Layout {
+    /// The layout's name as `RRL_LAYOUT` spells it: `"dense"` or `"packed"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::Dense => "dense",
+            Layout::Packed => "packed",
+        }
+    }
+
     /// The faster layout for this kernel and mask (`slots` is the packed layout's size
     /// in rows of 16, `pairs` the dense one's): packed when AVX-512 can take its inputs
     /// from registers (at most 32 inputs), or when it holds few enough of the dense pairs

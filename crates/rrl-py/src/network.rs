@@ -180,10 +180,7 @@ impl PyNetwork {
     /// depend on it.
     #[getter]
     fn layout(&self) -> &'static str {
-        match self.inner.layout() {
-            rrl_core::Layout::Dense => "dense",
-            rrl_core::Layout::Packed => "packed",
-        }
+        self.inner.layout().name()
     }
 
     /// The seed the network was built with (`None` when loaded from a checkpoint).
