@@ -168,9 +168,21 @@ impl Blocked {
 /// Features `b·L .. b·L + L` of a per-feature vector, zero past its end.
 #[inline(always)]
 pub(crate) fn load(v: &[f32], b: usize) -> [f32; L] {
-    let j0 = b * L;
-    let mut out = [0.0; L];
-    if let Some(full) = v.get(j0..j0 + L) {
+    load_n::<L>(v, b)
+}
+
+/// Store the lanes of block `b` that are features of `v` (the padding is dropped).
+#[inline(always)]
+pub(crate) fn store(v: &mut [f32], b: usize, x: &[f32; L]) {
+    store_n::<L>(v, b, x)
+}
+
+/// [`load`] for blocks of `N` features (the packed layout's are 16).
+#[inline(always)]
+pub(crate) fn load_n<const N: usize>(v: &[f32], b: usize) -> [f32; N] {
+    let j0 = b * N;
+    let mut out = [0.0; N];
+    if let Some(full) = v.get(j0..j0 + N) {
         out.copy_from_slice(full);
     } else if let Some(part) = v.get(j0..) {
         out[..part.len()].copy_from_slice(part);
@@ -178,13 +190,13 @@ pub(crate) fn load(v: &[f32], b: usize) -> [f32; L] {
     out
 }
 
-/// Store the lanes of block `b` that are features of `v` (the padding is dropped).
+/// [`store`] for blocks of `N` features.
 #[inline(always)]
-pub(crate) fn store(v: &mut [f32], b: usize, x: &[f32; L]) {
-    let j0 = b * L;
+pub(crate) fn store_n<const N: usize>(v: &mut [f32], b: usize, x: &[f32; N]) {
+    let j0 = b * N;
     let n = v.len();
-    if j0 + L <= n {
-        v[j0..j0 + L].copy_from_slice(x);
+    if j0 + N <= n {
+        v[j0..j0 + N].copy_from_slice(x);
     } else if j0 < n {
         v[j0..].copy_from_slice(&x[..n - j0]);
     }

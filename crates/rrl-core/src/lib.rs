@@ -37,6 +37,7 @@ mod config;
 mod deferred;
 mod eligibility;
 mod error;
+mod learn_scratch;
 mod lwta;
 mod network;
 mod output;

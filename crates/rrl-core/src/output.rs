@@ -14,7 +14,8 @@ use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, load};
 use crate::eligibility::flush;
-use crate::projection::{self, LearnScratch};
+use crate::learn_scratch::LearnScratch;
+use crate::projection;
 
 /// W'ᵀ, e'ᵀ and the mask, `[n_act, n_feat]`.
 #[derive(Debug, Clone)]

@@ -20,8 +20,9 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::blocks::{load_n, store_n};
 use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
-use crate::projection::{LearnScratch, significant};
+use crate::learn_scratch::{LearnScratch, significant};
 
 /// Features per block: one AVX-512 register of `f32`.
 pub(crate) const P: usize = 16;
@@ -190,31 +191,6 @@ impl Packed {
     }
 }
 
-/// Features `b·P .. b·P + P` of a per-feature vector, zero past its end.
-#[inline(always)]
-pub(crate) fn load16(v: &[f32], b: usize) -> [f32; P] {
-    let j0 = b * P;
-    let mut out = [0.0; P];
-    if let Some(full) = v.get(j0..j0 + P) {
-        out.copy_from_slice(full);
-    } else if let Some(part) = v.get(j0..) {
-        out[..part.len()].copy_from_slice(part);
-    }
-    out
-}
-
-/// Store the lanes of block `b` that are features of `v`.
-#[inline(always)]
-pub(crate) fn store16(v: &mut [f32], b: usize, x: &[f32; P]) {
-    let j0 = b * P;
-    let n = v.len();
-    if j0 + P <= n {
-        v[j0..j0 + P].copy_from_slice(x);
-    } else if j0 < n {
-        v[j0..].copy_from_slice(&x[..n - j0]);
-    }
-}
-
 /// Eq. 1 without the noise on the packed layout, after the previous step's eq. 12
 /// when `inv` is given: as `projection::net_input`, lane by lane.
 #[inline(always)]
@@ -223,7 +199,7 @@ pub(crate) fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: 
     for b in 0..p.nb() {
         let mut acc = [0.0f32; P];
         if let Some(inv) = inv {
-            let inv = load16(inv, b);
+            let inv = load_n::<P>(inv, b);
             for s in p.block_mut(b) {
                 for l in 0..P {
                     s.w[l] = flush_weight(s.w[l] * inv[l]); // eq. 12
@@ -237,7 +213,7 @@ pub(crate) fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: 
                 }
             }
         }
-        store16(z, b, &acc);
+        store_n::<P>(z, b, &acc);
     }
 }
 
@@ -260,15 +236,15 @@ pub(crate) fn learn<const TRACE: bool>(
     sc: &mut LearnScratch,
 ) {
     for b in 0..p.nb() {
-        let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
-        let g = if TRACE { load16(g, b) } else { [0.0; P] };
+        let (rate, cut) = (load_n::<P>(sc.rate(), b), load_n::<P>(sc.cut(), b));
+        let g = if TRACE { load_n::<P>(g, b) } else { [0.0; P] };
         let rows = p.block_mut(b);
         let s = if sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR) {
             learn_block::<TRACE, false>(rows, c, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, c, &g, kappa, &rate, &cut)
         };
-        store16(sc.colsum_mut(), b, &s);
+        store_n::<P>(sc.colsum_mut(), b, &s);
     }
 }
 

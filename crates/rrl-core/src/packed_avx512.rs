@@ -15,9 +15,10 @@ use core::arch::x86_64::{
     _mm512_store_ps, _mm512_storeu_ps,
 };
 
+use crate::blocks::{load_n, store_n};
 use crate::eligibility::TRACE_FLOOR;
-use crate::packed::{P, Packed, Slot, load16, store16};
-use crate::projection::LearnScratch;
+use crate::learn_scratch::LearnScratch;
+use crate::packed::{P, Packed, Slot};
 use crate::simd::Kernel;
 
 /// Inputs a table of two registers holds.
@@ -118,7 +119,7 @@ fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32])
     let floor = _mm512_set1_ps(TRACE_FLOOR);
     for b in 0..p.nb() {
         let mut acc = _mm512_setzero_ps();
-        let inv_b = inv.map(|v| vec16(&load16(v, b)));
+        let inv_b = inv.map(|v| vec16(&load_n::<P>(v, b)));
         for s in p.block_mut(b) {
             let (mut w, _, idx) = load_slot(s);
             if let Some(inv_b) = inv_b {
@@ -132,7 +133,7 @@ fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32])
         let mut out = [0.0f32; P];
         // SAFETY: `out` holds 16 f32.
         unsafe { _mm512_storeu_ps(out.as_mut_ptr(), acc) };
-        store16(z, b, &out);
+        store_n::<P>(z, b, &out);
     }
 }
 
@@ -149,9 +150,9 @@ fn learn<const TRACE: bool>(
 ) {
     let (lo, hi) = table(c);
     for b in 0..p.nb() {
-        let (rate, cut) = (load16(sc.rate(), b), load16(sc.cut(), b));
+        let (rate, cut) = (load_n::<P>(sc.rate(), b), load_n::<P>(sc.cut(), b));
         let skip_cut = sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR);
-        let g_b = if TRACE { load16(g, b) } else { [0.0; P] };
+        let g_b = if TRACE { load_n::<P>(g, b) } else { [0.0; P] };
         let v = Block {
             lo,
             hi,
@@ -169,7 +170,7 @@ fn learn<const TRACE: bool>(
         let mut out = [0.0f32; P];
         // SAFETY: `out` holds 16 f32.
         unsafe { _mm512_storeu_ps(out.as_mut_ptr(), sum) };
-        store16(sc.colsum_mut(), b, &out);
+        store_n::<P>(sc.colsum_mut(), b, &out);
     }
 }
 

@@ -17,8 +17,9 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::blocks::{Blocked, L, blocks_for, load, store};
+use crate::blocks::{Blocked, L, load, store};
 use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
+use crate::learn_scratch::{LearnScratch, finish, significant};
 use crate::rng::NoiseRng;
 
 /// A random mask of `rows × cols` where each entry is set with probability `p`, and
@@ -121,99 +122,6 @@ fn add_row(acc: &mut [f32; L], w: &[f32; L], x: f32) {
     }
 }
 
-/// Per-feature scratch of [`learn_in`], padded to whole blocks (the padding stays 0,
-/// so blocks are copied whole).
-#[derive(Debug, Clone)]
-pub(crate) struct LearnScratch {
-    /// a_j = (α·R')·M_j.
-    rate: Vec<f32>,
-    /// The |e| below which a_j·e would be an f32 subnormal.
-    cut: Vec<f32>,
-    /// Column sums of W (row sums of W'), then their inverses.
-    colsum: Vec<f32>,
-    /// Features (the length before the padding).
-    n: usize,
-    /// Set by [`LearnScratch::prepare`]: see [`LearnScratch::no_cut`].
-    no_cut: bool,
-}
-
-impl LearnScratch {
-    pub(crate) fn new(n_feat: usize) -> Self {
-        let padded = blocks_for(n_feat) * L;
-        Self {
-            rate: vec![0.0; padded],
-            cut: vec![0.0; padded],
-            colsum: vec![0.0; padded],
-            n: n_feat,
-            no_cut: false,
-        }
-    }
-
-    /// The reciprocals of the column sums left by [`learn_in`] (0 for a column that
-    /// summed to 0, and in the padding).
-    pub(crate) fn inverse(&self) -> &[f32] {
-        &self.colsum
-    }
-
-    /// a_j = (α·R')·M_j, after [`LearnScratch::prepare`].
-    pub(crate) fn rate(&self) -> &[f32] {
-        &self.rate
-    }
-
-    /// The cut-offs of [`significant`], after [`LearnScratch::prepare`].
-    pub(crate) fn cut(&self) -> &[f32] {
-        &self.cut
-    }
-
-    /// The column sums, written by a pass and inverted by [`finish`].
-    pub(crate) fn colsum_mut(&mut self) -> &mut [f32] {
-        &mut self.colsum
-    }
-
-    /// Whether every block may skip the cut-off of [`significant`] (see [`learn_block`]);
-    /// the cut-offs are then not computed.
-    pub(crate) fn no_cut(&self) -> bool {
-        self.no_cut
-    }
-
-    /// The rates a_j = (α·R')·M_j, and the cut-offs 2^-126/|a_j| unless `clean` (every e
-    /// 0 or at least 2^-100 in magnitude) and every |a_j| ≥ 2^-26: then every cut-off is at
-    /// most 2^-100 (2^-126/2^-26 = 2^-100 exactly, and rounding is monotone), so no block
-    /// reads them, and one division per feature is saved.
-    #[inline(always)]
-    pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32, clean: bool) {
-        let mut large = true;
-        for (a, &mj) in self.rate.iter_mut().zip(m) {
-            *a = alpha_r * mj;
-            large &= a.abs() >= LARGE_RATE;
-        }
-        self.no_cut = clean && large;
-        if !self.no_cut {
-            for (c, &a) in self.cut.iter_mut().zip(&self.rate[..self.n]) {
-                *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
-            }
-        }
-    }
-}
-
-/// The smallest normal f32, 2^-126.
-const SUBNORMAL: f32 = f32::MIN_POSITIVE;
-
-/// 2^-26: a rate at least this large has a cut-off of at most 2^-100.
-const LARGE_RATE: f32 = f32::from_bits((127 - 26) << 23);
-
-/// `e`, or 0 when `|a·e|` would be below 2^-126 (`cut = 2^-126/|a|`).
-///
-/// Such a product cannot change a stored weight: weights are 0 or at least 2^-100
-/// (see `flush`), and adding less than 2^-126 to a weight of 2^-100 or more rounds back
-/// to it, while a product added to 0 stays below the flush level. Masking the factor
-/// before the multiply keeps subnormals (slow on x86) out of the loop without
-/// changing any result. (A padding lane has `cut = 0` and `e = 0`, and stays 0.)
-#[inline(always)]
-pub(crate) fn significant(e: f32, cut: f32) -> f32 {
-    if e.abs() < cut { 0.0 } else { e }
-}
-
 /// Eq. 24 and the first half of eq. 12 on W: `W_ij ← max(0, W_ij + α·R'·e_ij·M_j)`,
 /// then the column sums and their reciprocals, left in `sc.inverse()`. The product is
 /// evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
@@ -243,13 +151,6 @@ pub(crate) fn learn_in(
     finish(sc)
 }
 
-/// The reciprocals of the column sums a pass left in `sc`; returns whether a column
-/// summed to 0 (its inverse is then 0).
-#[inline(always)]
-pub(crate) fn finish(sc: &mut LearnScratch) -> bool {
-    invert(&mut sc.colsum[..sc.n])
-}
-
 #[inline(always)]
 fn learn_k<const TRACE: bool>(
     w: &mut Blocked,
@@ -261,7 +162,7 @@ fn learn_k<const TRACE: bool>(
     let (inputs, g, kappa): (&[f32], &[f32], f32) =
         trace.map_or((&[], &[], 0.0), |t| (t.inputs, t.g, t.kappa));
     for b in 0..w.nb() {
-        let (rate, cut) = (load(&sc.rate, b), load(&sc.cut, b));
+        let (rate, cut) = (load(sc.rate(), b), load(sc.cut(), b));
         let g = if TRACE { load(g, b) } else { [0.0; L] };
         let rows = w.column_mut(b).zip(e.column_mut(b));
         let s = if sc.no_cut() || clean && cut.iter().all(|&c| c <= TRACE_FLOOR) {
@@ -269,7 +170,7 @@ fn learn_k<const TRACE: bool>(
         } else {
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
         };
-        store(&mut sc.colsum, b, &s);
+        store(sc.colsum_mut(), b, &s);
     }
 }
 
@@ -311,17 +212,6 @@ fn learn_block<'a, const TRACE: bool, const CUT: bool>(
     s
 }
 
-/// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
-#[inline(always)]
-fn invert(sums: &mut [f32]) -> bool {
-    let mut any_zero = false;
-    for s in sums.iter_mut() {
-        any_zero |= *s == 0.0;
-        *s = if *s == 0.0 { 0.0 } else { 1.0 / *s };
-    }
-    any_zero
-}
-
 /// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and,
 /// when `empty` (some column summed to 0, as [`learn_in`] returned), those columns reset
 /// to `1/b_j` on their mask (`mask` is `[rows, cols]`).
@@ -334,7 +224,7 @@ pub(crate) fn normalize_in(
     empty: bool,
 ) {
     for b in 0..w.nb() {
-        let inv_b = load(&sc.colsum, b);
+        let inv_b = load(sc.inverse(), b);
         for w_b in w.column_mut(b) {
             for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
                 *wij = flush_weight(*wij * v);
@@ -342,7 +232,7 @@ pub(crate) fn normalize_in(
         }
     }
     if empty {
-        reset_empty(w, mask, fan, &sc.colsum[..sc.n]);
+        reset_empty(w, mask, fan, &sc.inverse()[..sc.n]);
     }
 }
 

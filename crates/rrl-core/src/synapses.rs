@@ -9,10 +9,11 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::blocks::Blocked;
+use crate::blocks::{Blocked, load_n};
 use crate::eligibility::{Trace, flush_weight};
+use crate::learn_scratch::{self, LearnScratch};
 use crate::packed::{self, P, Packed};
-use crate::projection::{self, LearnScratch};
+use crate::projection;
 use crate::simd::Kernel;
 
 /// How W and e are stored (`Network::layout`). Results never depend on it.
@@ -203,7 +204,7 @@ impl Synapses {
                 None => packed::learn::<false>(p, c, g, kappa, false, sc),
             }
         }
-        projection::finish(sc)
+        learn_scratch::finish(sc)
     }
 
     /// Eq. 12 at once, for a step in which a column summed to 0: `W ← flush(W·(1/s_j))`
@@ -215,7 +216,7 @@ impl Synapses {
             Synapses::Packed { p, .. } => {
                 let inv = sc.inverse();
                 for b in 0..p.nb() {
-                    let inv_b = packed::load16(inv, b);
+                    let inv_b = load_n::<P>(inv, b);
                     for s in p.block_mut(b) {
                         for (wij, &v) in s.w.iter_mut().zip(&inv_b) {
                             *wij = flush_weight(*wij * v);

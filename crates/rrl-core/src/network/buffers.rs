@@ -5,7 +5,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::lwta::{self, WindowScratch};
-use crate::{NetworkConfig, NetworkState, projection, solidification};
+use crate::{NetworkConfig, NetworkState, learn_scratch, projection, solidification};
 
 /// What one step computed: the action and every intermediate a user may log.
 /// The slices borrow the network's buffers, so a step allocates nothing.
@@ -43,8 +43,8 @@ pub(super) struct Scratch {
     /// Random bits of the feature noise.
     pub(super) bits: Vec<u32>,
     /// Scratch of the W update; holds 1/s_j from step 7.4 until step 9.
-    pub(super) learn_in: projection::LearnScratch,
-    pub(super) learn_out: projection::LearnScratch,
+    pub(super) learn_in: learn_scratch::LearnScratch,
+    pub(super) learn_out: learn_scratch::LearnScratch,
     pub(super) window: WindowScratch,
     /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
     pub(super) modulation: Vec<f32>,
@@ -73,8 +73,8 @@ impl Scratch {
             votes: vec![0.0; cfg.n_actions],
             tmp: vec![0.0; n],
             bits: vec![0; n],
-            learn_in: projection::LearnScratch::new(n),
-            learn_out: projection::LearnScratch::new(n),
+            learn_in: learn_scratch::LearnScratch::new(n),
+            learn_out: learn_scratch::LearnScratch::new(n),
             window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
             modulation: vec![1.0; n],
             pred_w_new: vec![0.0; n],

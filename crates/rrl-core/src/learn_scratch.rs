@@ -1,0 +1,120 @@
+//! The scratch of eq. 24-25's passes (`LearnScratch`): the rates a_j = (α·R')·M_j, the
+//! cut-offs that keep f32 subnormals out of the products, and the column sums with
+//! their reciprocals (eq. 12-13). The dense passes (`projection`), the packed ones
+//! (`packed`, `packed_avx512`) and W' (`output`) share it.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::blocks::{L, blocks_for};
+
+/// Per-feature scratch of `projection::learn_in`, padded to whole blocks (the padding stays 0,
+/// so blocks are copied whole).
+#[derive(Debug, Clone)]
+pub(crate) struct LearnScratch {
+    /// a_j = (α·R')·M_j.
+    rate: Vec<f32>,
+    /// The |e| below which a_j·e would be an f32 subnormal.
+    cut: Vec<f32>,
+    /// Column sums of W (row sums of W'), then their inverses.
+    colsum: Vec<f32>,
+    /// Features (the length before the padding).
+    pub(crate) n: usize,
+    /// Set by [`LearnScratch::prepare`]: see [`LearnScratch::no_cut`].
+    no_cut: bool,
+}
+
+impl LearnScratch {
+    pub(crate) fn new(n_feat: usize) -> Self {
+        let padded = blocks_for(n_feat) * L;
+        Self {
+            rate: vec![0.0; padded],
+            cut: vec![0.0; padded],
+            colsum: vec![0.0; padded],
+            n: n_feat,
+            no_cut: false,
+        }
+    }
+
+    /// The reciprocals of the column sums left by a pass and [`finish`] (0 for a column that
+    /// summed to 0, and in the padding).
+    pub(crate) fn inverse(&self) -> &[f32] {
+        &self.colsum
+    }
+
+    /// a_j = (α·R')·M_j, after [`LearnScratch::prepare`].
+    pub(crate) fn rate(&self) -> &[f32] {
+        &self.rate
+    }
+
+    /// The cut-offs of [`significant`], after [`LearnScratch::prepare`].
+    pub(crate) fn cut(&self) -> &[f32] {
+        &self.cut
+    }
+
+    /// The column sums, written by a pass and inverted by [`finish`].
+    pub(crate) fn colsum_mut(&mut self) -> &mut [f32] {
+        &mut self.colsum
+    }
+
+    /// Whether every block may skip the cut-off of [`significant`] (see `projection::learn_block`);
+    /// the cut-offs are then not computed.
+    pub(crate) fn no_cut(&self) -> bool {
+        self.no_cut
+    }
+
+    /// The rates a_j = (α·R')·M_j, and the cut-offs 2^-126/|a_j| unless `clean` (every e
+    /// 0 or at least 2^-100 in magnitude) and every |a_j| ≥ 2^-26: then every cut-off is at
+    /// most 2^-100 (2^-126/2^-26 = 2^-100 exactly, and rounding is monotone), so no block
+    /// reads them, and one division per feature is saved.
+    #[inline(always)]
+    pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32, clean: bool) {
+        let mut large = true;
+        for (a, &mj) in self.rate.iter_mut().zip(m) {
+            *a = alpha_r * mj;
+            large &= a.abs() >= LARGE_RATE;
+        }
+        self.no_cut = clean && large;
+        if !self.no_cut {
+            for (c, &a) in self.cut.iter_mut().zip(&self.rate[..self.n]) {
+                *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
+            }
+        }
+    }
+}
+
+/// The smallest normal f32, 2^-126.
+const SUBNORMAL: f32 = f32::MIN_POSITIVE;
+
+/// 2^-26: a rate at least this large has a cut-off of at most 2^-100.
+const LARGE_RATE: f32 = f32::from_bits((127 - 26) << 23);
+
+/// `e`, or 0 when `|a·e|` would be below 2^-126 (`cut = 2^-126/|a|`).
+///
+/// Such a product cannot change a stored weight: weights are 0 or at least 2^-100
+/// (see `flush`), and adding less than 2^-126 to a weight of 2^-100 or more rounds back
+/// to it, while a product added to 0 stays below the flush level. Masking the factor
+/// before the multiply keeps subnormals (slow on x86) out of the loop without
+/// changing any result. (A padding lane has `cut = 0` and `e = 0`, and stays 0.)
+#[inline(always)]
+pub(crate) fn significant(e: f32, cut: f32) -> f32 {
+    if e.abs() < cut { 0.0 } else { e }
+}
+
+/// The reciprocals of the column sums a pass left in `sc`; returns whether a column
+/// summed to 0 (its inverse is then 0).
+#[inline(always)]
+pub(crate) fn finish(sc: &mut LearnScratch) -> bool {
+    invert(&mut sc.colsum[..sc.n])
+}
+
+/// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
+#[inline(always)]
+fn invert(sums: &mut [f32]) -> bool {
+    let mut any_zero = false;
+    for s in sums.iter_mut() {
+        any_zero |= *s == 0.0;
+        *s = if *s == 0.0 { 0.0 } else { 1.0 / *s };
+    }
+    any_zero
+}
