@@ -65,15 +65,7 @@ impl Packed {
             n_in,
         };
         // Exactly the rows needed (pushing would leave up to half the capacity unused).
-        let fan_of = |j: usize| (0..n_in).filter(|&i| mask[i * n_feat + j]).count();
-        let rows: usize = (0..nb)
-            .map(|b| {
-                (b * P..n_feat.min(b * P + P))
-                    .map(fan_of)
-                    .max()
-                    .unwrap_or(0)
-            })
-            .sum();
+        let rows = Self::rows_for(mask, n_in);
         p.slots.reserve_exact(rows);
         let mut lists: [Vec<u32>; P] = Default::default();
         for b in 0..nb {
@@ -102,14 +94,24 @@ impl Packed {
         p
     }
 
+    /// The rows (slots) the packed layout of `mask` (`[n_in, n_feat]`) takes: the
+    /// largest fan-in of each block of [`P`] features, summed over the blocks.
+    pub(crate) fn rows_for(mask: &[bool], n_in: usize) -> usize {
+        let n_feat = mask.len() / n_in.max(1);
+        let fan_of = |j: usize| (0..n_in).filter(|&i| mask[i * n_feat + j]).count();
+        (0..n_feat.div_ceil(P))
+            .map(|b| {
+                (b * P..n_feat.min(b * P + P))
+                    .map(fan_of)
+                    .max()
+                    .unwrap_or(0)
+            })
+            .sum()
+    }
+
     /// Blocks of [`P`] features.
     pub(crate) fn nb(&self) -> usize {
         self.start.len() - 1
-    }
-
-    /// Slots (rows of blocks) in all: the memory and the work of a pass.
-    pub(crate) fn n_slots(&self) -> usize {
-        self.slots.len()
     }
 
     /// The rows of block `b`.

@@ -123,10 +123,9 @@ impl Synapses {
     /// `kernel`.
     pub(crate) fn new(w: &[f32], e: &[f32], mask: &[bool], n_in: usize, kernel: Kernel) -> Self {
         let n_feat = w.len() / n_in.max(1);
-        let p = Packed::from_dense(w, e, mask, n_in);
         let pairs = n_in * n_feat.div_ceil(crate::blocks::L) * crate::blocks::L;
-        match Layout::choose(kernel, n_in, p.n_slots(), pairs) {
-            Layout::Packed => Self::packed(p),
+        match Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in), pairs) {
+            Layout::Packed => Self::packed(Packed::from_dense(w, e, mask, n_in)),
             Layout::Dense => Self::dense(w, e, n_in),
         }
     }
