@@ -66,8 +66,7 @@ impl Layout {
 
     /// [`Layout::choose`] without the override.
     fn by_measurement(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
-        let registers = kernel.has_avx512() && n_in <= MAX_TABLE;
-        if registers || slots * P * 100 < pairs * Self::gather_break_even(kernel) {
+        if table_fits(kernel, n_in) || slots * P * 100 < pairs * Self::gather_break_even(kernel) {
             Layout::Packed
         } else {
             Layout::Dense
@@ -75,10 +74,16 @@ impl Layout {
     }
 }
 
+/// Whether the packed passes can take the inputs from registers (`packed_avx512`).
 #[cfg(target_arch = "x86_64")]
-const MAX_TABLE: usize = crate::packed_avx512::MAX_INPUTS;
+fn table_fits(kernel: Kernel, n_in: usize) -> bool {
+    kernel.has_avx512() && n_in <= crate::packed_avx512::MAX_INPUTS
+}
+
 #[cfg(not(target_arch = "x86_64"))]
-const MAX_TABLE: usize = 0;
+fn table_fits(_: Kernel, _: usize) -> bool {
+    false
+}
 
 #[cfg(target_arch = "x86_64")]
 use crate::packed_avx512::{try_learn as fast_learn, try_net_input as fast_net_input};
