@@ -10,8 +10,9 @@
 //!
 //! With `std` the CPU is asked (`is_x86_feature_detected!`); without it the kernel is
 //! the widest one the build enables statically (`-C target-feature`, `target-cpu`).
-//! This is the crate's only `unsafe` code: calling a function compiled for features
-//! the CPU may lack, which is sound only after the check.
+//! The `unsafe` here is calling a function compiled for features the CPU may lack,
+//! which is sound only after the check; `packed_avx512` (the packed passes' intrinsics)
+//! and `view` hold the crate's only other `unsafe` code.
 #![allow(unsafe_code)]
 
 /// The instruction set a step is compiled for.
