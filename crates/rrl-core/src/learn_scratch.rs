@@ -7,6 +7,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{L, blocks_for};
+use crate::eligibility::TRACE_FLOOR;
 
 /// Per-feature scratch of `projection::learn_in`, padded to whole blocks (the padding stays 0,
 /// so blocks are copied whole).
@@ -20,7 +21,9 @@ pub(crate) struct LearnScratch {
     colsum: Vec<f32>,
     /// Features (the length before the padding).
     pub(crate) n: usize,
-    /// Set by [`LearnScratch::prepare`]: see [`LearnScratch::no_cut`].
+    /// Set by [`LearnScratch::prepare`]: every e is 0 or at least 2^-100 in magnitude.
+    clean: bool,
+    /// Set by [`LearnScratch::prepare`]: no block reads the cut-offs.
     no_cut: bool,
 }
 
@@ -32,6 +35,7 @@ impl LearnScratch {
             cut: vec![0.0; padded],
             colsum: vec![0.0; padded],
             n: n_feat,
+            clean: false,
             no_cut: false,
         }
     }
@@ -57,10 +61,13 @@ impl LearnScratch {
         &mut self.colsum
     }
 
-    /// Whether every block may skip the cut-off of [`significant`] (see `projection::learn_block`);
-    /// the cut-offs are then not computed.
-    pub(crate) fn no_cut(&self) -> bool {
-        self.no_cut
+    /// Whether a block with these cut-offs may skip the cut-off of [`significant`]: e is
+    /// clean and every cut-off is at most 2^-100, so `significant(e, cut)` is `e` (see
+    /// `projection::learn_block`). Always true when [`LearnScratch::prepare`] found every
+    /// rate large, and then the cut-offs are not even computed.
+    #[inline(always)]
+    pub(crate) fn skips_cut(&self, cut: &[f32]) -> bool {
+        self.no_cut || self.clean && cut.iter().all(|&c| c <= TRACE_FLOOR)
     }
 
     /// The rates a_j = (α·R')·M_j, and the cut-offs 2^-126/|a_j| unless `clean` (every e
@@ -74,6 +81,7 @@ impl LearnScratch {
             *a = alpha_r * mj;
             large &= a.abs() >= LARGE_RATE;
         }
+        self.clean = clean;
         self.no_cut = clean && large;
         if !self.no_cut {
             for (c, &a) in self.cut.iter_mut().zip(&self.rate[..self.n]) {

@@ -21,7 +21,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{load_n, store_n};
-use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
+use crate::eligibility::{self, Trace, flush_weight};
 use crate::learn_scratch::{LearnScratch, significant};
 
 /// Features per block: one AVX-512 register of `f32`.
@@ -234,14 +234,13 @@ pub(crate) fn learn<const TRACE: bool>(
     c: &[f32],
     g: &[f32],
     kappa: f32,
-    clean: bool,
     sc: &mut LearnScratch,
 ) {
     for b in 0..p.nb() {
         let (rate, cut) = (load_n::<P>(sc.rate(), b), load_n::<P>(sc.cut(), b));
         let g = if TRACE { load_n::<P>(g, b) } else { [0.0; P] };
         let rows = p.block_mut(b);
-        let s = if sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR) {
+        let s = if sc.skips_cut(&cut) {
             learn_block::<TRACE, false>(rows, c, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, c, &g, kappa, &rate, &cut)

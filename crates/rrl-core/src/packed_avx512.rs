@@ -103,10 +103,10 @@ pub(crate) fn try_learn(
     sc: &mut LearnScratch,
 ) -> bool {
     let ok = usable(k, p);
-    // SAFETY: as in `try_net_input`. The trace leaves e clean (`projection::learn_in`).
+    // SAFETY: as in `try_net_input`.
     match (ok, trace) {
-        (true, true) => unsafe { learn::<true>(p, c, g, kappa, true, sc) },
-        (true, false) => unsafe { learn::<false>(p, c, g, kappa, false, sc) },
+        (true, true) => unsafe { learn::<true>(p, c, g, kappa, sc) },
+        (true, false) => unsafe { learn::<false>(p, c, g, kappa, sc) },
         _ => {}
     }
     ok
@@ -145,13 +145,12 @@ fn learn<const TRACE: bool>(
     c: &[f32],
     g: &[f32],
     kappa: f32,
-    clean: bool,
     sc: &mut LearnScratch,
 ) {
     let (lo, hi) = table(c);
     for b in 0..p.nb() {
         let (rate, cut) = (load_n::<P>(sc.rate(), b), load_n::<P>(sc.cut(), b));
-        let skip_cut = sc.no_cut() || clean && cut.iter().all(|&x| x <= TRACE_FLOOR);
+        let skip_cut = sc.skips_cut(&cut);
         let g_b = if TRACE { load_n::<P>(g, b) } else { [0.0; P] };
         let v = Block {
             lo,

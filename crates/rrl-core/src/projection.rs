@@ -18,7 +18,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, load, store};
-use crate::eligibility::{self, TRACE_FLOOR, Trace, flush_weight};
+use crate::eligibility::{self, Trace, flush_weight};
 use crate::learn_scratch::{LearnScratch, finish, significant};
 use crate::rng::NoiseRng;
 
@@ -145,8 +145,8 @@ pub(crate) fn learn_in(
 ) -> bool {
     sc.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
     match trace {
-        None => learn_k::<false>(w, e, None, clean, sc),
-        t => learn_k::<true>(w, e, t, true, sc), // the trace leaves e clean
+        None => learn_k::<false>(w, e, None, sc),
+        t => learn_k::<true>(w, e, t, sc),
     }
     finish(sc)
 }
@@ -156,7 +156,6 @@ fn learn_k<const TRACE: bool>(
     w: &mut Blocked,
     e: &mut Blocked,
     trace: Option<Trace<'_>>,
-    clean: bool,
     sc: &mut LearnScratch,
 ) {
     let (inputs, g, kappa): (&[f32], &[f32], f32) =
@@ -165,7 +164,7 @@ fn learn_k<const TRACE: bool>(
         let (rate, cut) = (load(sc.rate(), b), load(sc.cut(), b));
         let g = if TRACE { load(g, b) } else { [0.0; L] };
         let rows = w.column_mut(b).zip(e.column_mut(b));
-        let s = if sc.no_cut() || clean && cut.iter().all(|&c| c <= TRACE_FLOOR) {
+        let s = if sc.skips_cut(&cut) {
             learn_block::<TRACE, false>(rows, inputs, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
@@ -252,7 +251,7 @@ fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eligibility::flush;
+    use crate::eligibility::{TRACE_FLOOR, flush};
     use crate::rng::NoiseRng;
 
     /// Eq. 24's pass with the cut-off skipped where it may be (clean e) gives the same

@@ -202,10 +202,9 @@ impl Synapses {
             }
         }
         if !fast_learn(k, p, trace.is_some(), c, g, kappa, sc) {
-            // The trace leaves e clean (`projection::learn_in`).
             match trace {
-                Some(_) => packed::learn::<true>(p, c, g, kappa, true, sc),
-                None => packed::learn::<false>(p, c, g, kappa, false, sc),
+                Some(_) => packed::learn::<true>(p, c, g, kappa, sc),
+                None => packed::learn::<false>(p, c, g, kappa, sc),
             }
         }
         learn_scratch::finish(sc)
