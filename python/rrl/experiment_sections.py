@@ -58,6 +58,12 @@ class CarSpec(_Strict):
     """Shape-cast segments per control step (more for fast turns)."""
     skin: float = 0.002
     """Gap the car keeps from an obstacle after a contact (m)."""
+    slide: bool = True
+    """A glancing contact slides the car along the obstacle for the rest of the step
+    (false: every contact stops the car where it touched)."""
+    bumper_friction: float = 0.3
+    """Coulomb friction between bumper and obstacle: a contact slides when the contact
+    point's speed along the surface exceeds this times its speed into it."""
     sonar_cone_deg: float = 30.0
     """Opening angle of each sonar cone (degrees)."""
     sonar_rays: int = 5

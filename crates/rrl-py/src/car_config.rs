@@ -23,7 +23,7 @@ type CarFloat = (&'static str, fn(&mut CarConfig) -> &mut f32);
 type SonarFloat = (&'static str, &'static str, fn(&mut SonarConfig) -> &mut f32);
 
 /// Car fields that are numbers (m, degrees, m/s, s).
-const CAR_FLOATS: [CarFloat; 7] = [
+const CAR_FLOATS: [CarFloat; 8] = [
     ("length", |c| &mut c.length),
     ("width", |c| &mut c.width),
     ("wheelbase", |c| &mut c.wheelbase),
@@ -31,6 +31,7 @@ const CAR_FLOATS: [CarFloat; 7] = [
     ("speed", |c| &mut c.speed),
     ("step_duration", |c| &mut c.step_duration),
     ("skin", |c| &mut c.skin),
+    ("bumper_friction", |c| &mut c.bumper_friction),
 ];
 
 /// Sonar float fields: (flat keyword for all five, or "" for per-sonar only;
@@ -53,8 +54,9 @@ const SONAR_FLOATS: [SonarFloat; 10] = [
 ];
 
 /// Keywords that are not in the tables above.
-const OTHER: [&str; 5] = [
+const OTHER: [&str; 6] = [
     "segments",
+    "slide",
     "sonar_rays",
     "d_max",
     "units_per_sonar",
@@ -64,9 +66,9 @@ const OTHER: [&str; 5] = [
 /// Every keyword the world accepts, in the order they are applied.
 pub fn names() -> Vec<&'static str> {
     let mut v: Vec<&'static str> = CAR_FLOATS.iter().map(|f| f.0).collect();
-    v.push("segments");
+    v.extend(["segments", "slide"]);
     v.extend(SONAR_FLOATS.iter().map(|f| f.0).filter(|k| !k.is_empty()));
-    v.extend(OTHER.iter().skip(1));
+    v.extend(OTHER.iter().skip(2));
     v
 }
 
@@ -214,6 +216,12 @@ pub fn from_kwargs(
     if let Some(v) = get("segments")? {
         c.segments = integer(py, "segments", &v)?;
     }
+    if let Some(v) = get("slide")? {
+        c.slide = v
+            .cast::<PyBool>()
+            .map_err(|_| bad(py, "slide", "expected a bool"))?
+            .is_true();
+    }
     for (key, _, set) in SONAR_FLOATS.iter().filter(|f| !f.0.is_empty()) {
         if let Some(v) = get(key)? {
             let x = float(py, key, &v)?;
@@ -257,6 +265,7 @@ pub fn to_dict<'py>(
         d.set_item(name, f64::from(*field(&mut c)))?;
     }
     d.set_item("segments", c.segments)?;
+    d.set_item("slide", c.slide)?;
     // A flat `sonar_*` key where all five sonars agree (always, unless `sonars=` set one).
     for (key, _, set) in SONAR_FLOATS.iter().filter(|f| !f.0.is_empty()) {
         let first = *set(&mut c.sonars[0]);

@@ -7,7 +7,9 @@
 //! The step is cut into `segments` sub-motions; each is an exact shape cast of the
 //! car's cuboid against the floor obstacles (linear for straight motion, parry's
 //! non-linear cast for arcs), so the car cannot tunnel at any speed. At first
-//! contact it stops `skin` short (along the fastest-moving point's path).
+//! contact it stops `skin` short (along the fastest-moving point's path); then, if
+//! the contact is glancing (Coulomb friction at the bumper, [`CarConfig::bumper_friction`]),
+//! the car slides along the obstacle for the rest of the step (see [`slide_velocity`]).
 
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::math::{Pose, Vector};
@@ -15,7 +17,7 @@ use rapier2d::parry::query::NonlinearRigidMotion;
 use rapier2d::parry::shape::{Cuboid, Shape};
 
 use crate::config::CarConfig;
-use crate::scene::{Motion, Scene};
+use crate::scene::{CastHit, Motion, Scene};
 
 /// Largest rotation (rad) of one non-linear shape cast; faster turns use more sub-motions.
 const MAX_TURN_PER_CAST: f32 = 0.25;
@@ -135,7 +137,7 @@ impl Kinematics {
         let dt = cfg.step_duration / segments as f32;
         let mut pose = start;
         let mut distance = 0.0;
-        for _ in 0..segments {
+        for seg in 0..segments {
             let motion = self.motion(&pose);
             let end = self.at(&motion, &pose, dt);
             let swept = self.swept(car, &pose, &end, dt);
@@ -151,15 +153,27 @@ impl Kinematics {
                 }
             }
             // Stopped: by a contact, or by ending a sub-motion closer than the minimum clearance.
-            let (toi, contact) = match hit {
-                Some((toi, p)) => (toi, p),
+            let contact = match hit {
+                Some(h) => h,
                 None => {
                     let near = scene.nearest(car, &end, cfg.skin);
-                    (dt, near.map_or(Vector::ZERO, |(_, p)| p))
+                    CastHit {
+                        toi: dt,
+                        point: near.map_or(Vector::ZERO, |(_, p)| p),
+                        normal: Vector::ZERO,
+                    }
                 }
             };
-            let (t, stop) = self.back_off(cfg, scene, car, &motion, &pose, toi);
-            return self.stopped(stop, distance + self.v_centre * t, contact);
+            let (t, stop) = self.back_off(cfg, scene, car, &motion, &pose, contact.toi);
+            let distance = distance + self.v_centre * t;
+            let left = cfg.step_duration - (seg as f32 * dt + t);
+            let touch = self.at(&motion, &pose, contact.toi);
+            let slid = slide_velocity(cfg, &motion, &touch, &contact)
+                .map(|w| slide(cfg, scene, car, stop, w, left));
+            return match slid {
+                Some((pose, d)) => self.stopped(pose, distance + d, contact.point),
+                None => self.stopped(stop, distance, contact.point),
+            };
         }
         MoveResult {
             pose,
@@ -209,4 +223,74 @@ impl Kinematics {
         }
         (0.0, *start)
     }
+}
+
+/// The velocity (m/s, world frame) at which the car slides along the obstacle after a
+/// glancing contact, or `None` when the contact holds it (Coulomb friction).
+///
+/// The contact point's velocity `u` splits into `u_n` along the contact normal (into
+/// the obstacle) and `u_t` along its surface. A bumper pressed against a surface with
+/// friction coefficient `mu` holds while `|u_t| <= mu |u_n|` (inside the friction cone:
+/// a head-on hit stops the car, as before); otherwise the car keeps `u_t` less the
+/// friction's share, `u_t (1 - mu |u_n| / |u_t|)`, and slides. DEVIATIONS.md gives the
+/// reasoning from a real car's bumpers.
+fn slide_velocity(cfg: &CarConfig, motion: &Motion, touch: &Pose, hit: &CastHit) -> Option<Vector> {
+    if !cfg.slide || hit.normal == Vector::ZERO {
+        return None;
+    }
+    let u = match motion {
+        Motion::Straight(v) => *v,
+        Motion::Arc(m) => {
+            let r = *touch * hit.point - *touch * m.local_center;
+            m.angvel * Vector::new(-r.y, r.x)
+        }
+    };
+    let u_n = u.dot(hit.normal);
+    if u_n >= 0.0 {
+        return None;
+    }
+    let u_t = u - u_n * hit.normal;
+    let tangential = u_t.length();
+    let held = cfg.bumper_friction * -u_n;
+    (tangential > held).then(|| u_t * (1.0 - held / tangential))
+}
+
+/// Translates the car from `start` at velocity `w` for `duration` seconds, heading
+/// fixed, stopping short of the next contact as a drive does; the final pose and the
+/// distance slid (m).
+fn slide(
+    cfg: &CarConfig,
+    scene: &Scene,
+    car: &Cuboid,
+    start: Pose,
+    w: Vector,
+    duration: f32,
+) -> (Pose, f32) {
+    let speed = w.length();
+    let start_clear = scene.clearance(car, &start, cfg.skin);
+    if duration <= 0.0 || speed <= 0.0 || start_clear <= 0.0 {
+        return (start, 0.0);
+    }
+    let kin = Kinematics {
+        v: speed,
+        omega: 0.0,
+        icr: Vector::ZERO,
+        v_point_max: speed,
+        v_centre: speed,
+    };
+    let motion = Motion::Straight(w);
+    let end = kin.at(&motion, &start, duration);
+    let swept = kin.swept(car, &start, &end, duration);
+    let toi = match scene.cast_car(car, &start, &motion, duration, &swept) {
+        None => {
+            let clear = scene.clearance(car, &end, cfg.skin);
+            if clear >= MIN_CLEAR_SKINS * cfg.skin || clear >= start_clear {
+                return (end, speed * duration);
+            }
+            duration
+        }
+        Some(h) => h.toi,
+    };
+    let (t, pose) = kin.back_off(cfg, scene, car, &motion, &start, toi);
+    (pose, speed * t)
 }

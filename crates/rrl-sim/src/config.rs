@@ -143,6 +143,14 @@ pub struct CarConfig {
     /// Gap left between the car and an obstacle it is stopped by (m), default 0.002.
     /// A car within `2 * skin` of an obstacle at the end of a step is touching it.
     pub skin: f32,
+    /// Whether a glancing contact slides the car along the obstacle for the rest of
+    /// the step (see `bumper_friction`), default true; false stops the car at the
+    /// first contact of every move.
+    pub slide: bool,
+    /// Coulomb friction coefficient between the bumper and an obstacle, default 0.3
+    /// (plastic on a painted wall): a contact slides when the contact point's speed
+    /// along the surface exceeds this times its speed into it.
+    pub bumper_friction: f32,
     /// The five sonars: left, forward, right, up, rear. Deserialising a config
     /// that gives `sonars` needs all five in full: a missing sonar field takes
     /// [`SonarConfig::default`] (mounted at the body centre), not the car's mounts.
@@ -191,6 +199,7 @@ impl CarConfig {
             ));
         }
         check_range("skin", self.skin, 1e-5, 0.05)?;
+        check_range("bumper_friction", self.bumper_friction, 0.0, 100.0)?;
         for (i, s) in self.sonars.iter().enumerate() {
             s.validate(&format!("sonars[{i}]"))?;
         }
@@ -226,6 +235,8 @@ impl Default for CarConfig {
             step_duration: 1.0,
             segments: 4,
             skin: 0.002,
+            slide: true,
+            bumper_friction: 0.3,
             sonars: Self::default_sonars(length, width),
         }
     }

@@ -62,6 +62,18 @@ pub(crate) struct RayHit {
     pub echo_width: f32,
 }
 
+/// Where a shape cast first touched an obstacle.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CastHit {
+    /// Time of first contact (s into the sub-motion).
+    pub toi: f32,
+    /// The contact point on the car, in the car frame (m).
+    pub point: Vector,
+    /// Unit normal of the contact in the world frame, pointing from the obstacle
+    /// towards the car (zero when the cast started in contact and parry gives none).
+    pub normal: Vector,
+}
+
 /// How the car moves during one sub-motion.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Motion {
@@ -154,7 +166,7 @@ impl Scene {
 
     /// Earliest time (s, in `[0, t_end]`) at which the car cuboid, starting at
     /// `start` and moving by `motion`, touches a floor obstacle whose AABB meets
-    /// `swept`; with the contact point in the car frame.
+    /// `swept`; with the contact point and normal.
     pub(crate) fn cast_car(
         &self,
         car: &Cuboid,
@@ -162,14 +174,14 @@ impl Scene {
         motion: &Motion,
         t_end: f32,
         swept: &Aabb,
-    ) -> Option<(f32, Vector)> {
-        let mut best: Option<(f32, Vector)> = None;
+    ) -> Option<CastHit> {
+        let mut best: Option<CastHit> = None;
         for &i in &self.floor {
             let b = &self.bodies[i];
             if !b.aabb.intersects(swept) {
                 continue;
             }
-            let limit = best.map_or(t_end, |(t, _)| t);
+            let limit = best.map_or(t_end, |h| h.toi);
             let hit = match motion {
                 Motion::Straight(vel) => {
                     let options = ShapeCastOptions {
@@ -196,7 +208,22 @@ impl Scene {
             if let Ok(Some(h)) = hit
                 && h.time_of_impact <= limit
             {
-                best = Some((h.time_of_impact, h.witness1));
+                // normal1 is the car's outward normal in the car frame at the contact.
+                let rotation = match motion {
+                    Motion::Straight(_) => start.rotation,
+                    Motion::Arc(m) => m.position_at_time(h.time_of_impact).rotation,
+                };
+                let n = -(rotation * h.normal1);
+                let normal = if n.length() > 0.5 {
+                    n.normalize()
+                } else {
+                    Vector::ZERO
+                };
+                best = Some(CastHit {
+                    toi: h.time_of_impact,
+                    point: h.witness1,
+                    normal,
+                });
             }
         }
         best

@@ -14,8 +14,11 @@ fn fnv1a(bits: impl IntoIterator<Item = u32>) -> u64 {
     h
 }
 
-fn rollout_hash(arena: &str, seed: u64, noisy: bool) -> u64 {
-    let mut config = CarConfig::default();
+fn rollout_hash(arena: &str, seed: u64, noisy: bool, slide: bool) -> u64 {
+    let mut config = CarConfig {
+        slide,
+        ..CarConfig::default()
+    };
     if noisy {
         for s in &mut config.sonars {
             s.noise_sigma = 0.01;
@@ -36,11 +39,23 @@ fn rollout_hash(arena: &str, seed: u64, noisy: bool) -> u64 {
 #[test]
 fn golden_rollouts_are_unchanged() {
     let got = [
-        rollout_hash("room", 2024, false),
-        rollout_hash("lab", 7, true),
+        rollout_hash("room", 2024, false, true),
+        rollout_hash("lab", 7, true, true),
     ];
     println!("golden: {got:#018x?}");
     assert_eq!(got, GOLDEN, "the simulator's arithmetic changed");
 }
 
-const GOLDEN: [u64; 2] = [0x232b_0818_cab0_0ca1, 0x5a5a_324e_1136_53b8];
+/// Without sliding, the car stops at every first contact, exactly as before sliding
+/// existed: these are the pins of that simulator.
+#[test]
+fn golden_rollouts_without_sliding_are_unchanged() {
+    let got = [
+        rollout_hash("room", 2024, false, false),
+        rollout_hash("lab", 7, true, false),
+    ];
+    assert_eq!(got, GOLDEN_STOP, "the simulator's arithmetic changed");
+}
+
+const GOLDEN: [u64; 2] = [0x0670_9590_a821_6b2a, 0xbd34_966c_c87a_5874];
+const GOLDEN_STOP: [u64; 2] = [0x232b_0818_cab0_0ca1, 0x5a5a_324e_1136_53b8];

@@ -100,11 +100,12 @@ fn no_tunnelling_in_clutter_at_max_speed() {
 
 fn random_walk_stays_clear(arena: &Arena, config: CarConfig, seed: u64, steps: usize) {
     let car = Cuboid::new(Vector::new(0.5 * config.length, 0.5 * config.width));
-    // parry's intersection test is conservative by about a millimetre, so it
-    // checks a car shrunk by 1 mm; the distance query checks the true car.
+    // parry's intersection test is conservative by up to about two millimetres (seen:
+    // a car 2.0 mm from a wall segment at a shallow angle reported as intersecting), so
+    // it checks a car shrunk by 3 mm; the distance query checks the true car.
     let shrunk = Cuboid::new(Vector::new(
-        0.5 * config.length - 1e-3,
-        0.5 * config.width - 1e-3,
+        0.5 * config.length - 3e-3,
+        0.5 * config.width - 3e-3,
     ));
     let obstacles: Vec<_> = arena
         .obstacles
