@@ -71,9 +71,59 @@ def test_bump_and_back_up_cycles_are_detected() -> None:
     assert analysis.bump_and_back_up_rate(m2, last=100) == 0.0
 
 
-def test_coverage_uses_the_longer_side() -> None:
+def test_room_span_uses_the_longer_side() -> None:
     m = frame(x=np.linspace(0.5, 5.5, 100), y=np.full(100, 2.0))
-    assert analysis.coverage(m, ((0.0, 0.0), (6.0, 4.0)), last=100) == pytest.approx(5 / 6)
+    assert analysis.room_span(m, ((0.0, 0.0), (6.0, 4.0)), last=100) == pytest.approx(5 / 6)
+
+
+class _Cells:
+    """A 2 m x 1 m arena whose free cells are all but the last column."""
+
+    bounds = ((0.0, 0.0), (2.0, 1.0))
+
+    def free_cells(self, cell: float = 0.5) -> np.ndarray:
+        xs, ys = np.meshgrid([0.25, 0.75, 1.25], [0.25, 0.75])
+        return np.column_stack([xs.ravel(), ys.ravel()]).astype(np.float32)
+
+
+def test_coverage_counts_free_cells_visited_by_the_centre() -> None:
+    # the centre visits (0.3, 0.3), (0.6, 0.3), (1.8, 0.3): cells (0,0), (1,0) and
+    # (3,0), the last one not free -> 2 of 6 free cells
+    m = frame(x=np.array([0.3, 0.6, 1.8, 0.3]), y=np.full(4, 0.3))
+    assert analysis.coverage(m, _Cells(), last=4) == pytest.approx(2 / 6)
+    assert analysis.coverage(m, _Cells(), last=1) == pytest.approx(1 / 6)
+
+
+@pytest.mark.parametrize(
+    ("actions", "expected"),
+    [
+        ([1, 4] * 100, 1.0),  # SF, SR: rocking in place
+        ([2, 5] * 100, 1.0),  # RF, RR retrace each other's arc
+        ([1] * 200, 0.0),  # straight ahead
+        ([1, 3] * 100, 0.0),  # SF, LR: not each other's inverse, the car creeps away
+        ([0, 1, 2] * 66 + [0, 1], 0.0),
+        ([1, 4] * 50 + [1] * 100, 0.5),
+    ],
+)
+def test_rocking_index(actions: list[int], expected: float) -> None:
+    m = frame(action=np.array(actions))
+    assert analysis.rocking_index(m, last=200) == pytest.approx(expected, abs=0.011)
+
+
+def test_wedged_needs_fifty_hits_in_a_row() -> None:
+    hits = np.zeros(600, bool)
+    hits[100:149] = True  # 49 in a row
+    assert analysis.longest_hit_streak(frame(hit=hits), last=500) == 49
+    assert not analysis.wedged(frame(hit=hits))
+    hits[300:350] = True
+    assert analysis.longest_hit_streak(frame(hit=hits), last=500) == 50
+    assert analysis.wedged(frame(hit=hits))
+
+
+def test_distance_travelled_sums_the_path() -> None:
+    m = frame(x=np.array([0.0, 0.3, 0.3, 0.0]), y=np.array([0.0, 0.0, 0.4, 0.4]))
+    assert analysis.distance_travelled(m) == pytest.approx(1.0)
+    assert analysis.distance_travelled(m, last=1) == pytest.approx(0.3)
 
 
 def test_iqm_and_bootstrap() -> None:

@@ -7,7 +7,10 @@ describes by eye (circling, bump-and-back-up cycles) is detected from the logs.
 
 from __future__ import annotations
 
+from typing import Any, Protocol
+
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 
 Bounds = tuple[tuple[float, float], tuple[float, float]]
@@ -121,7 +124,7 @@ def bump_and_back_up_rate(metrics: pd.DataFrame, last: int = 500) -> float:
     return cycles / len(hits)
 
 
-def coverage(metrics: pd.DataFrame, bounds: Bounds, last: int = 100) -> float:
+def room_span(metrics: pd.DataFrame, bounds: Bounds, last: int = 100) -> float:
     """Fraction of the arena's longer side spanned by the car's path over the last
     ``last`` steps (the paper: "makes use of the entire length of the room")."""
     (x0, y0), (x1, y1) = bounds
@@ -129,6 +132,77 @@ def coverage(metrics: pd.DataFrame, bounds: Bounds, last: int = 100) -> float:
     if (x1 - x0) >= (y1 - y0):
         return float((m["x"].max() - m["x"].min()) / (x1 - x0))
     return float((m["y"].max() - m["y"].min()) / (y1 - y0))
+
+
+CELL = 0.5
+"""Side (m) of the grid cells that :func:`coverage` counts."""
+
+
+class FreeCells(Protocol):
+    """What :func:`coverage` needs of an arena (``rrl.Arena`` has both)."""
+
+    @property
+    def bounds(self) -> Bounds: ...
+
+    def free_cells(self, cell: float = CELL) -> npt.NDArray[np.float32]: ...
+
+
+def _cell_codes(xy: npt.NDArray[Any], origin: tuple[float, float], cell: float) -> set[int]:
+    ij = np.floor((np.asarray(xy, dtype=np.float64) - origin) / cell).astype(np.int64)
+    return set((ij[:, 0] * (1 << 32) + ij[:, 1]).tolist())
+
+
+def coverage(metrics: pd.DataFrame, arena: FreeCells, last: int = 500, cell: float = CELL) -> float:
+    """Share of the arena's free ``cell`` x ``cell`` m cells that the car's centre
+    visited over the last ``last`` steps. Free cells are ``arena.free_cells(cell)``:
+    inside the arena, their centre not inside an obstacle's floor footprint. A car
+    rocking in place visits 1-3% of a room; one that explores it, more than half."""
+    centres = arena.free_cells(cell)
+    if len(centres) == 0:
+        return float("nan")
+    origin = (float(arena.bounds[0][0]), float(arena.bounds[0][1]))
+    free = _cell_codes(centres, origin, cell)
+    m = metrics.tail(last)
+    visited = _cell_codes(np.column_stack([m["x"], m["y"]]), origin, cell)
+    return len(visited & free) / len(free)
+
+
+def distance_travelled(metrics: pd.DataFrame, last: int | None = None) -> float:
+    """Path length (m) of the car's centre over the last ``last`` steps (all when
+    ``None``): the sum of the straight segments between the logged poses."""
+    m = metrics if last is None else metrics.tail(last + 1)
+    return float(np.hypot(np.diff(m["x"].to_numpy()), np.diff(m["y"].to_numpy())).sum())
+
+
+def rocking_index(metrics: pd.DataFrame, last: int = 200) -> float:
+    """Share of the last ``last`` steps spent alternating two opposite moves: step t
+    counts when its action undoes step t-1's (the same steering the other way: SF and
+    SR, LF and LR, RF and RR, which retrace each other's arc) and repeats step t-2's.
+    SF, SR, SF, SR, ... scores 1: the car rocks in place."""
+    a = metrics["action"].to_numpy()
+    if len(a) < 3:
+        return 0.0
+    rocking = (a[2:] == (a[1:-1] + 3) % 6) & (a[2:] == a[:-2])
+    return float(rocking[-last:].mean())
+
+
+def longest_hit_streak(metrics: pd.DataFrame, last: int = 500) -> int:
+    """The longest run of consecutive steps with a hit among the last ``last`` steps."""
+    best = run = 0
+    for hit in metrics["hit"].tail(last).to_numpy():
+        run = run + 1 if hit else 0
+        best = max(best, run)
+    return best
+
+
+WEDGED_STREAK = 50
+"""A run is wedged when it hits on at least this many consecutive steps (in the last 500)."""
+
+
+def wedged(metrics: pd.DataFrame, last: int = 500, streak: int = WEDGED_STREAK) -> bool:
+    """Whether the car ended wedged: ``streak`` or more hits in a row in the last
+    ``last`` steps (stuck against an obstacle, or repeating a move that hits)."""
+    return longest_hit_streak(metrics, last) >= streak
 
 
 def iqm(values: np.ndarray) -> float:
@@ -166,10 +240,10 @@ def window_mean(metrics: pd.DataFrame, column: str, end: int, window: int = 100)
     return mean_between(metrics, column, end - window, end) if len(metrics) >= end else np.nan
 
 
-def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, float]:
+def measures(metrics: pd.DataFrame, arena: FreeCells | None = None) -> dict[str, float]:
     """Every number the results report reads from one run, by name. A step that was
     never reached is NaN; columns a controller does not log (R', for a baseline) give
-    NaN too. ``bounds`` (the arena's) adds the exploration's ``coverage``."""
+    NaN too. ``arena`` (the run's) adds ``coverage`` and the paper's ``span``."""
     nan = float("nan")
 
     def step_or_nan(s: int | None) -> float:
@@ -189,6 +263,11 @@ def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, f
         "circling": float(circling(metrics)),
         "bump_and_back_up": bump_and_back_up_rate(metrics),
         "dominant_share": dominant_action(metrics)[1],
+        "distance": distance_travelled(metrics, last=500),
+        "rocking": rocking_index(metrics),
+        "hit_streak": float(longest_hit_streak(metrics)),
+        "wedged": float(wedged(metrics)),
+        "last300_reward": float(metrics["reward"].tail(300).mean()),
     }
     if has_r:  # the first 200 steps: how far R' is from R while the predictor learns
         out["r_internal@200"] = window_mean(metrics, "r_internal", 200, 200)
@@ -196,6 +275,7 @@ def measures(metrics: pd.DataFrame, bounds: Bounds | None = None) -> dict[str, f
     for t in CHECKPOINTS:
         out[f"reward@{t}"] = window_mean(metrics, "reward", t)
         out[f"hit@{t}"] = window_mean(metrics, "hit", t)
-    if bounds is not None:
-        out["coverage"] = coverage(metrics, bounds)
+    if arena is not None:
+        out["coverage"] = coverage(metrics, arena)
+        out["span"] = room_span(metrics, arena.bounds)
     return out

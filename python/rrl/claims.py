@@ -129,7 +129,7 @@ def _final(d: pd.DataFrame, _: pd.DataFrame) -> tuple[str, bool | None]:
 
 
 def _whole_room(d: pd.DataFrame, _: pd.DataFrame) -> tuple[str, bool | None]:
-    ok = (d["coverage"] >= 0.8) & (d["last100_hits"] == 0)
+    ok = (d["span"] >= 0.8) & (d["last100_hits"] == 0)
     return f"{int(ok.sum())}/{len(d)} seeds", bool(ok.mean() >= 0.5)
 
 

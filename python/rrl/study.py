@@ -185,14 +185,14 @@ def study_measures(vs: Sequence[Variant], frame: pd.DataFrame) -> pd.DataFrame:
     """``analysis.measures`` of every run of ``frame`` (from :func:`run_study`), with
     the variant's fields and the wall time per step."""
     by_key = {v.key: v for v in vs}
-    bounds: dict[str, analysis.Bounds] = {}  # one arena per variant: read it once
+    arenas: dict[str, _rrl.Arena] = {}  # one arena per variant: read it once
     rows = []
     for r in frame.itertuples():
         v = by_key[str(r.variant)]
         path = Path(str(r.path))
         metrics = pd.read_parquet(path / "metrics.parquet")
-        if v.experiment == "exploration" and v.key not in bounds:
-            bounds[v.key] = _bounds(path)
+        if v.key not in arenas:
+            arenas[v.key] = _arena(path)
         row = {
             "group": v.group,
             "experiment": v.experiment,
@@ -203,14 +203,10 @@ def study_measures(vs: Sequence[Variant], frame: pd.DataFrame) -> pd.DataFrame:
             "seed": int(str(r.seed)),
             "us_per_step": 1e6 * float(str(r.wall_time)) / len(metrics),
         }
-        rows.append({**row, **analysis.measures(metrics, bounds.get(v.key))})
+        rows.append({**row, **analysis.measures(metrics, arenas[v.key])})
     return pd.DataFrame(rows)
 
 
-def _bounds(run_dir: Path) -> analysis.Bounds:
+def _arena(run_dir: Path) -> _rrl.Arena:
     config = json.loads((run_dir / "config.json").read_text())
-    arena = load_config(config).arena_spec()
-    found: analysis.Bounds = (
-        _rrl.Arena.load(arena).bounds if isinstance(arena, str) else arena.bounds
-    )
-    return found
+    return _rrl.Arena.load(load_config(config).arena_spec())
