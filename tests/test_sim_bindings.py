@@ -256,6 +256,38 @@ def test_random_arenas_are_seeded() -> None:
         rrl.Arena.random(0, width=1, height=1, box_size=(0.5, 0.8), clear_radius=0.5)
 
 
+@pytest.mark.parametrize("name", ARENAS)
+def test_free_cells_are_float32_centres_of_unblocked_cells(name: str) -> None:
+    a = rrl.Arena.builtin(name)
+    cells = a.free_cells()
+    assert cells.dtype == np.float32 and cells.ndim == 2 and cells.shape[1] == 2
+    (x0, y0), (nx, ny) = a.cell_grid()
+    assert 0 < len(cells) <= nx * ny
+    assert not any(a.point_blocked(float(x), float(y)) for x, y in cells)
+    indices = a.free_cell_indices()
+    assert indices.dtype == np.int64 and list(indices) == sorted(indices)
+    assert [a.cell_of(float(x), float(y)) for x, y in cells] == list(indices)
+    assert (x0, y0) == a.bounds[0]
+
+
+def test_free_cells_of_room_and_cell_indexing() -> None:
+    room = rrl.Arena.builtin("room")
+    assert room.free_cells(0.5).shape == (96, 2)
+    assert room.free_cells(cell=1.0).shape == (24, 2)
+    assert room.cell_grid(0.5) == ((0.0, 0.0), (12, 8))
+    assert room.cell_of(5.9, 0.1) == 11 and room.cell_of(0.1, 0.6) == 12
+    assert room.cell_of(6.5, 1.0) is None
+
+
+@pytest.mark.parametrize("cell", [0.0, -1.0, math.nan, math.inf, 1e-5])
+def test_bad_cell_sizes_name_cell(cell: float) -> None:
+    room = rrl.Arena.builtin("room")
+    with pytest.raises(rrl.InvalidConfig, match="cell"):
+        room.free_cells(cell)
+    with pytest.raises(rrl.InvalidConfig, match="cell"):
+        room.cell_of(1.0, 1.0, cell)
+
+
 # ---- VecWorld and render ----------------------------------------------------------
 
 

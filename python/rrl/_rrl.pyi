@@ -113,6 +113,14 @@ class Arena:
         """The start poses and regions as dicts."""
     def point_blocked(self, x: float, y: float) -> bool:
         """True when the point lies inside a floor-level obstacle."""
+    def free_cells(self, cell: float = 0.5) -> npt.NDArray[np.float32]:
+        """Centres (m) of the free ``cell``-m grid cells, shape (n, 2), in index order."""
+    def free_cell_indices(self, cell: float = 0.5) -> npt.NDArray[np.int64]:
+        """Indices (ascending) of the free cells, as ``cell_of`` numbers them."""
+    def cell_grid(self, cell: float = 0.5) -> tuple[tuple[float, float], tuple[int, int]]:
+        """The grid's origin (bounds minimum, m) and shape ``(nx, ny)``."""
+    def cell_of(self, x: float, y: float, cell: float = 0.5) -> int | None:
+        """Index ``iy * nx + ix`` of the cell holding (x, y), None outside the grid."""
     def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __copy__(self) -> Arena: ...

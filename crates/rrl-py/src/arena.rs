@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rrl_sim::{Arena, Layer, RandomArenaParams, Shape, Start};
@@ -237,6 +238,43 @@ impl PyArena {
     /// True when the point (m) lies inside a floor-level obstacle.
     fn point_blocked(&self, x: f32, y: f32) -> bool {
         self.inner.point_blocked([x, y])
+    }
+
+    /// Centres (m) of the arena's free `cell`-m grid cells, as a float32 array of
+    /// shape (n, 2), in cell-index order: cells whose centre is in no floor-level
+    /// obstacle, reached by a 4-neighbour flood fill from the starts that crosses no
+    /// floor obstacle (rrl-sim's `CellGrid`). All 96 for `room` at 0.5 m.
+    #[pyo3(signature = (cell=0.5))]
+    fn free_cells<'py>(&self, py: Python<'py>, cell: f32) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let centres = self.inner.free_cells(cell).py()?;
+        let n = centres.len();
+        PyArray1::from_vec(py, centres.into_flattened()).reshape([n, 2])
+    }
+
+    /// Indices (ascending, int64) of the free cells, as `cell_of` numbers them.
+    #[pyo3(signature = (cell=0.5))]
+    fn free_cell_indices<'py>(
+        &self,
+        py: Python<'py>,
+        cell: f32,
+    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let free = self.inner.free_cell_indices(cell).py()?;
+        Ok(PyArray1::from_iter(py, free.into_iter().map(|i| i as i64)))
+    }
+
+    /// The `cell`-m grid: `((x0, y0), (nx, ny))`, its origin (the bounds minimum,
+    /// m) and shape; cell `(ix, iy)` covers `[x0 + ix cell, x0 + (ix + 1) cell)` and has
+    /// index `iy * nx + ix`.
+    #[pyo3(signature = (cell=0.5))]
+    fn cell_grid(&self, cell: f32) -> PyResult<((f32, f32), (usize, usize))> {
+        let g = self.inner.cell_grid(cell).py()?;
+        Ok((pair(g.origin), (g.nx, g.ny)))
+    }
+
+    /// Index of the `cell`-m grid cell holding (x, y) m, or None outside the grid.
+    #[pyo3(signature = (x, y, cell=0.5))]
+    fn cell_of(&self, x: f32, y: f32, cell: f32) -> PyResult<Option<usize>> {
+        Ok(self.inner.cell_grid(cell).py()?.cell_of(x, y))
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
