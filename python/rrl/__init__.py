@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import gymnasium as _gym
 
+from . import arenas
 from ._rrl import (
     N_ACTIONS,
     N_RAW,
@@ -110,6 +111,7 @@ __all__ = [
     "VecWorld",
     "World",
     "__version__",
+    "arenas",
     "car_config_names",
     "load",
     "load_config",

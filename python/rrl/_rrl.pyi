@@ -92,6 +92,12 @@ class Arena:
     ) -> Arena:
         """A random walled room with boxes and legs."""
     @staticmethod
+    def family(name: str, seed: int) -> Arena:
+        """Arena ``seed`` of family ``name`` (``Arena.families()``), named ``{name}-{seed}``."""
+    @staticmethod
+    def families() -> list[str]:
+        """Names of the seeded arena families."""
+    @staticmethod
     def names() -> list[str]:
         """Names of the shipped arenas."""
     @staticmethod

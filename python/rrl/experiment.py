@@ -111,9 +111,12 @@ class ExperimentConfig(_Strict):
         return {"n_inputs": self.n_inputs, "n_actions": 6, **self.network.model_dump()}
 
     def arena_spec(self) -> str | _rrl.Arena:
-        """The arena as ``rrl.World`` takes it: a name, a path, or a random arena."""
+        """The arena as ``rrl.World`` takes it: a name, a path, a random arena or a
+        family's draw."""
         if self.arena.random_seed is not None:
             return _rrl.Arena.random(self.arena.random_seed)
+        if self.arena.family is not None and self.arena.seed is not None:
+            return _rrl.Arena.family(self.arena.family, self.arena.seed)
         name = self.arena.name
         if name in _rrl.Arena.names():
             return name

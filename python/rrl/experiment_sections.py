@@ -30,13 +30,37 @@ class _Strict(BaseModel):
 
 
 class ArenaSpec(_Strict):
-    """Where the car drives."""
+    """Where the car drives: a shipped arena or a file (``name``), a random arena
+    (``random_seed``), or a draw of a seeded family (``family`` with ``seed``)."""
 
     name: str = "room"
     """A shipped arena (``room``, ``lab``, ``corridor``, ``clutter``) or a path to an
-    arena TOML file (relative paths are taken from the experiment file's folder)."""
+    arena TOML file (relative paths are taken from the experiment file's folder). Not
+    used when ``random_seed`` or ``family`` is set."""
     random_seed: int | None = Field(default=None, ge=0, lt=2**64)
     """When set, a random arena from the seeded generator instead of ``name``."""
+    family: str | None = None
+    """When set, arena ``seed`` of this family (``rrl.arenas.FAMILIES``: ``furnished``,
+    ``maze``, ``hall``, ``forest``, ``polygon``) instead of ``name``; needs ``seed`` (no
+    default, so that a run always says which draw it used) and excludes
+    ``random_seed``. Tune on ``rrl.arenas.TUNE_SEEDS``, report on ``REPORT_SEEDS``."""
+    seed: int | None = Field(default=None, ge=0, lt=2**64)
+    """The family's arena seed (only with ``family``)."""
+
+    @model_validator(mode="after")
+    def _one_generator(self) -> ArenaSpec:
+        if self.family is None:
+            if self.seed is not None:
+                raise ValueError("`seed` is the seed of a `family`: set `family` too")
+            return self
+        if self.random_seed is not None:
+            raise ValueError("give `family` (with `seed`) or `random_seed`, not both")
+        if self.family not in _rrl.Arena.families():
+            known = ", ".join(_rrl.Arena.families())
+            raise ValueError(f"unknown arena family `{self.family}`; families: {known}")
+        if self.seed is None:
+            raise ValueError(f"`family = {self.family!r}` needs `seed` (the draw's seed)")
+        return self
 
 
 class CarSpec(_Strict):

@@ -10,7 +10,8 @@ use rrl_sim::{Arena, Layer, RandomArenaParams, Shape, Start};
 use crate::error::{IntoPyResult, Kind, raise, sim_to_py_in};
 
 /// An arena: `Arena.builtin("lab")`, `Arena.from_file(path)`, `Arena.from_toml(text)`,
-/// `Arena.random(seed)` or `Arena.load(name_or_path)`. Immutable.
+/// `Arena.random(seed)`, `Arena.family("maze", seed)` or `Arena.load(name_or_path)`.
+/// Immutable.
 #[pyclass(module = "rrl._rrl", name = "Arena", frozen)]
 #[derive(Clone)]
 pub struct PyArena {
@@ -126,6 +127,22 @@ impl PyArena {
         Ok(Self {
             inner: Arena::random(seed, &params).py()?,
         })
+    }
+
+    /// Arena `seed` of family `name` (`Arena.families()`), named `{name}-{seed}`: a
+    /// room drawn from the family's distribution and checked (reachable free floor,
+    /// a start that holds the car and lets it move). Same name and seed, same arena.
+    #[staticmethod]
+    fn family(name: &str, seed: u64) -> PyResult<Self> {
+        Ok(Self {
+            inner: Arena::family(name, seed).py()?,
+        })
+    }
+
+    /// Names of the seeded arena families.
+    #[staticmethod]
+    fn families() -> Vec<&'static str> {
+        rrl_sim::FAMILIES.to_vec()
     }
 
     /// Names of the shipped arenas.

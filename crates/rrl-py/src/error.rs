@@ -81,7 +81,10 @@ pub fn sim_kind_of(err: &SimError) -> Kind {
         SimError::InvalidConfig { .. } => Kind::InvalidConfig,
         SimError::InvalidAction(_) => Kind::InvalidAction,
         SimError::ArenaSyntax(_) | SimError::InvalidArena { .. } => Kind::InvalidArena,
-        SimError::UnknownName { kind: "arena", .. } => Kind::InvalidArena,
+        SimError::UnknownName {
+            kind: "arena" | "arena family",
+            ..
+        } => Kind::InvalidArena,
         SimError::UnknownName { .. } => Kind::InvalidConfig,
         SimError::BlockedPose { .. } => Kind::BlockedPose,
         SimError::BufferSize { .. } => Kind::ShapeMismatch,
@@ -154,6 +157,7 @@ pub fn _sim_error_kinds() -> Vec<(String, &'static str)> {
         rrl_sim::Arena::from_toml_str("walls = 3").unwrap_err(),
         rrl_sim::Arena::from_toml_str("").unwrap_err(),
         rrl_sim::Arena::builtin("nowhere").unwrap_err(),
+        rrl_sim::Arena::family("attic", 0).unwrap_err(),
         rrl_sim::Teacher::builtin("policy9").unwrap_err(),
         SimError::BlockedPose {
             x: 0.0,
