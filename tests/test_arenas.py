@@ -126,3 +126,9 @@ def test_cli_run_on_a_family_through_overrides(
     run = rrl.load(out)
     assert run.config.arena.family == "maze" and run.config.arena.seed == 4
     assert run.world().arena == rrl.arenas.family("maze", 4)
+
+
+def test_the_modules_doctest_holds() -> None:
+    import doctest
+
+    assert doctest.testmod(rrl.arenas).failed == 0

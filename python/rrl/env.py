@@ -135,8 +135,10 @@ class CarEnv(gym.Env[Obs, np.int64]):
     """The paper's car in an arena, as a Gymnasium env.
 
     Args:
-        arena: an :class:`rrl.Arena`, a shipped arena's name (``Arena.names()``:
-            ``room``, ``lab``, ``corridor``, ``clutter``) or a path to an arena TOML file.
+        arena: an :class:`rrl.Arena` (for example a family's draw,
+            ``rrl.arenas.family("maze", seed=3)``), a shipped arena's name
+            (``Arena.names()``: ``room``, ``lab``, ``corridor``, ``clutter``) or a path
+            to an arena TOML file.
         obs_mode: ``"coded"`` (default; SPEC 2's input vector, float32 in [0, 1],
             length ``2 + 5 * units_per_sonar``) or ``"raw"`` (float32 ``bumper_front,
             bumper_rear`` (0/1), then the five sonar ranges in metres).

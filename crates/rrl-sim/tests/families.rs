@@ -41,6 +41,16 @@ fn every_family_and_seed_gives_a_valid_arena_a_world_can_drive_in() {
     }
 }
 
+#[test]
+fn report_seeds_give_valid_arenas_too() {
+    for &name in FAMILIES {
+        for seed in 1000..1100 {
+            let arena = Arena::family(name, seed).unwrap_or_else(|e| panic!("{name}-{seed}: {e}"));
+            World::new(&arena, CarConfig::default(), seed).unwrap();
+        }
+    }
+}
+
 /// FNV-1a over the bits of every obstacle and start of `arena`.
 fn fingerprint(arena: &Arena, mut h: u64) -> u64 {
     let mut eat = |v: f32| {
@@ -93,7 +103,7 @@ fn golden_fingerprint_of_the_first_draws() {
     assert_eq!(h, GOLDEN, "{h:#018x}");
 }
 
-const GOLDEN: u64 = 0x71fa_43e8_b982_d84e;
+const GOLDEN: u64 = 0xbbbc_8b28_1e92_6ac1;
 
 /// True when `p` is inside the closed polyline of wall segments (even-odd rule on
 /// a ray towards +x).

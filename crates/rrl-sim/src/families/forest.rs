@@ -3,7 +3,7 @@
 //! A 5-9 m × 4-7 m floor; first 0-4 pieces of furniture (a table or a chair, a
 //! tall top on four legs, at least the leg spacing from each other and 0.6 m from
 //! the walls), then single legs of radius 0.01-0.03 m (stools, stands, cables'
-//! posts), 0.8-1.6 per m² wanted, each at least the spacing (0.55-0.9 m edge to edge,
+//! posts), 0.8-1.6 per m² wanted, each at least the spacing (0.5-0.8 m edge to edge,
 //! drawn per arena)
 //! from every other leg or piece and 0.3 m from the walls.
 
@@ -14,7 +14,7 @@ use crate::rng::{SimRng, uniform_in};
 /// Least gap (m) between a piece of furniture and a wall.
 const WALL_GAP: f32 = 0.6;
 /// Draws per leg or piece before it is left out.
-const TRIES: usize = 30;
+const TRIES: usize = 60;
 
 /// Draws a forest.
 pub(crate) fn draw(rng: &mut SimRng) -> Draft {
@@ -23,7 +23,7 @@ pub(crate) fn draw(rng: &mut SimRng) -> Draft {
         lo: [0.0, 0.0],
         hi: [w, h],
     };
-    let spacing = uniform_in(rng, 0.55, 0.9);
+    let spacing = uniform_in(rng, 0.5, 0.8);
     let density = uniform_in(rng, 0.8, 1.6);
     let mut d = Draft::default();
     d.closed_walls(&[[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]]);

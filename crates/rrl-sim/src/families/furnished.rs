@@ -1,7 +1,7 @@
 //! `furnished`: a room of the paper's size with furniture a real room has.
 //!
 //! A 5-8 m × 3.5-6 m room; 1-4 cabinets against the walls (layer both); with
-//! probability 0.6 a short interior wall from a wall; 0-2 tables with 0-4 chairs
+//! probability 0.6 a short interior wall from a wall; 1-2 tables with 0-4 chairs
 //! drawn up to them; 0-2 more chairs; 0-3 low boxes (floor). See the family table
 //! in the parent module for the sizes.
 
@@ -29,7 +29,7 @@ pub(crate) fn draw(rng: &mut SimRng) -> Draft {
         .count();
     let wall = chance(rng, 0.6) && interior_wall(rng, &mut d, &room);
     let (mut tables, mut chairs) = (0, 0);
-    for _ in 0..count(rng, 0, 2) {
+    for _ in 0..count(rng, 1, 2) {
         if let Some(n) = table_group(rng, &mut d, &room) {
             tables += 1;
             chairs += n;
