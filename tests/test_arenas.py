@@ -9,6 +9,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rrl
 from rrl import cli
@@ -53,6 +55,19 @@ def test_a_polygon_rooms_outside_cells_are_not_free() -> None:
     for a in shapes:
         (_, _), (nx, ny) = a.cell_grid(0.5)
         assert len(a.free_cells(0.5)) < nx * ny, a.name
+
+
+@settings(max_examples=60, deadline=None)
+@given(name=st.sampled_from(FAMILIES), seed=st.integers(0, 2**64 - 1))
+def test_any_seed_gives_an_arena_a_car_can_start_in(name: str, seed: int) -> None:
+    a = rrl.arenas.family(name, seed)
+    world = rrl.World(a, seed=0)
+    for action in (1, 0, 2, 4, 3, 5) * 3:
+        world.step(action)
+    (x0, y0), (x1, y1) = a.bounds
+    x, y, _ = world.pose
+    assert x0 < x < x1 and y0 < y < y1
+    assert len(a.free_cells()) >= 8
 
 
 @pytest.mark.parametrize(

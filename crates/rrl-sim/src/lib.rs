@@ -25,7 +25,7 @@ mod coding;
 mod config;
 mod crossing;
 mod error;
-mod families;
+pub mod families;
 mod pose;
 mod random_arena;
 pub mod render;

@@ -16,6 +16,17 @@ fn actions(n: usize) -> impl Iterator<Item = usize> {
     })
 }
 
+/// True when some action moves the car 0.2 m or more from `pose` without contact.
+fn leaves(world: &mut World, pose: rrl_sim::Pose2) -> bool {
+    world.set_pose(pose).unwrap();
+    let at = world.snapshot();
+    (0..6).any(|a| {
+        let o = world.step(a).unwrap();
+        world.restore(&at);
+        !o.hit && o.distance_moved >= 0.2
+    })
+}
+
 #[test]
 fn every_family_and_seed_gives_a_valid_arena_a_world_can_drive_in() {
     for &name in FAMILIES {
@@ -32,8 +43,24 @@ fn every_family_and_seed_gives_a_valid_arena_a_world_can_drive_in() {
             };
             let mut world = World::new(&arena, CarConfig::default(), seed).unwrap();
             assert!(world.clearance_at(pose, 1.0) >= 0.15, "{name}-{seed}");
-            let free = arena.free_cells(0.5).unwrap();
+            assert!(
+                leaves(&mut world, pose),
+                "{name}-{seed}: stuck at the start"
+            );
+            let free = arena.free_cell_indices(0.5).unwrap();
             assert!(free.len() >= 8, "{name}-{seed}: {} free cells", free.len());
+            let from_pose = Arena::from_parts(
+                "pose only",
+                arena.obstacles.clone(),
+                vec![Start::Pose(pose)],
+            )
+            .unwrap();
+            assert_eq!(
+                from_pose.free_cell_indices(0.5).unwrap(),
+                free,
+                "{name}-{seed}: free floor the start cannot reach"
+            );
+            world.reset(Some(seed));
             for a in actions(200) {
                 world.step(a).unwrap();
             }

@@ -18,12 +18,26 @@
 //! fit through; cabinets stand against a wall, in a corner or at least 0.6 m
 //! from it. Boxes are axis-aligned and the drawing uses only the crate's
 //! generator, `+ - * /`, `sqrt` and libm, so that the same name and seed give
-//! the same arena bit for bit on every platform.
+//! the same arena bit for bit on every platform (`tests/families.rs` pins a
+//! fingerprint of the first draws).
 //!
-//! Every draw is checked by the rule in [`validity`] (reachable free floor, a
-//! start that holds the car and lets it move); a draw that fails is redrawn from
-//! the same seed's stream, up to [`MAX_DRAWS`] times. The arena's starts are a
-//! fixed pose (first) and start regions over its free floor.
+//! The arena's starts are a fixed pose (first) and start regions over its free
+//! floor. Every draw is checked before it is returned, for the paper's car
+//! (`CarConfig::default()`):
+//!
+//! 1. `World::new` accepts it (every start holds the car);
+//! 2. the fixed start pose keeps 0.15 m from every floor obstacle, and one of the
+//!    six actions moves the car 0.2 m or more from it without a bumper contact;
+//! 3. it has at least 8 free 0.5 m cells ([`crate::CellGrid`]) and the flood fill
+//!    from the start pose's cell alone reaches every one of them, so the start
+//!    regions hold no pocket the start cannot reach.
+//!
+//! A draw that fails is redrawn from the same seed's stream, up to [`MAX_DRAWS`]
+//! times, then [`Arena::family`] fails. (Few do: 3 of the 1,500 arenas of seeds
+//! 0..200 and 1000..1100 needed a second draw.) The check drives the car with
+//! parry's geometry, whose last bits could differ where a platform's `sin`/`cos`
+//! differ; the accepted arena could then differ only if a check's margin were
+//! met to within rounding.
 //!
 //! ```
 //! use rrl_sim::Arena;
