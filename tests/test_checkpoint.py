@@ -71,7 +71,7 @@ def test_json_export_for_inspection() -> None:
     net = rrl.Network(n_features=20, seed=4)
     drive(net, 0, 10)
     doc = json.loads(net.to_json())
-    assert doc["format_version"] == 1
+    assert doc["format_version"] == 2
     assert set(doc["state"]) == set(rrl.STATE_KEYS)
     assert doc["config"]["n_features"] == 20
     w = np.asarray(doc["state"]["w_in"], np.float32).reshape(22, 20)

@@ -135,8 +135,18 @@ def test_a_preset_sets_the_network_fields_it_owns_and_explicit_fields_win() -> N
     assert back.preset == "paper" and back.network.mu == 0.01
 
 
-def test_presets_agree_with_network_config_and_paper_is_the_default() -> None:
-    assert rrl.load_config("collision").preset == "paper"
+def test_presets_agree_with_network_config_and_robust_is_the_default() -> None:
+    robust = rrl.load_config("collision")
+    assert robust.preset == "robust" == rrl.config.DEFAULT_PRESET
+    assert robust.network.n_features == 500 and robust.network.direct_punishment == 0.3
+    assert rrl.load_config({}).network == robust.network  # no file, no preset: the same
+    # one word away: the paper's parameters, every field robust changes put back
+    paper = rrl.load_config("collision", preset="paper")
+    defaults = rrl.NetworkConfig.paper().to_dict()
+    assert paper.network.model_dump() == pytest.approx(
+        {k: v for k, v in defaults.items() if k not in ("n_inputs", "n_actions")}
+    )
+    assert rrl.load_config(robust, preset="paper").network == paper.network
     assert rrl.PRESETS["paper"].changes == {}
     assert rrl.NetworkConfig.preset("paper") == rrl.NetworkConfig.paper()
     for name, preset in rrl.PRESETS.items():

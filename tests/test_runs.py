@@ -33,7 +33,7 @@ def test_same_seed_same_run_and_different_seed_differs() -> None:
 
 def test_save_load_round_trip(tmp_path: Path) -> None:
     r = rrl.run("collision", seed=2, steps=150, record_g=True)
-    assert r.g is not None and r.g.shape == (150, 250)
+    assert r.g is not None and r.g.shape == (150, r.config.network.n_features)
     r.save(tmp_path / "run")
     back = load(tmp_path / "run")
     assert back.config == r.config
@@ -107,16 +107,11 @@ def learned_hit_rates(seeds: range, preset: str = "paper") -> list[float]:
     ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 4's test with the paper's parameters: seeds 0-9 give 7/10, not 8/10. "
-    "Three runs end wedged in a corner or in bump-and-back-up cycles (hit rates 0.15, "
-    "0.37, 1.0): with mu = 0.01 the predictor is too slow for R' to leave R (see the "
-    "fast-predictor test below and docs/RESULTS.md)",
-)
 def test_learning_beats_a_random_policy_on_at_least_8_of_10_seeds() -> None:
-    # Issue 4's statistical test: 1000 steps of policy 3B in `room`; the hit rate over
-    # the last 200 steps must be well below a random policy's (half of it or less).
+    # The statistical learning test: 1000 steps of policy 3B in `room` with the paper's
+    # parameters; the hit rate over the last 200 steps must be well below a random
+    # policy's (half of it or less) in 8 of 10 seeds. 8 pass since glancing contacts
+    # slide (7 before: a car wedged across a corner stayed there; DEVIATIONS.md).
     random_rate = random_policy_hit_rate(range(10))
     learned = learned_hit_rates(range(10))
     assert sum(h <= 0.5 * random_rate for h in learned) >= 8, (random_rate, learned)
@@ -129,6 +124,13 @@ def test_learning_beats_a_random_policy_on_most_of_40_seeds() -> None:
     learned = learned_hit_rates(range(40))
     assert 0.10 < random_rate < 0.2, random_rate
     assert sum(h <= 0.5 * random_rate for h in learned) >= 30, (random_rate, learned)
+
+
+def test_with_the_robust_preset_learning_beats_a_random_policy_on_8_of_10_seeds() -> None:
+    # The default preset: 10 of seeds 0-9 pass, and 40 of seeds 0-39.
+    random_rate = random_policy_hit_rate(range(10))
+    learned = learned_hit_rates(range(10), preset="robust")
+    assert sum(h <= 0.5 * random_rate for h in learned) >= 8, (random_rate, learned)
 
 
 def test_with_the_fast_predictor_preset_learning_beats_a_random_policy_on_8_of_10_seeds() -> None:

@@ -39,11 +39,11 @@ def test_global_winner_take_all_leaves_one_winner_per_step() -> None:
         k.replace(".", "__"): v
         for k, v in study.ABLATIONS["global winner-take-all (N = 249)"].items()
     }
-    r = rrl.run("collision", seed=2, steps=50, record_g=True, **over)
+    r = rrl.run("collision", seed=2, steps=50, record_g=True, preset="paper", **over)
     g = np.asarray(r.g)
     # one winner and at most its two partly active neighbours (N' = 1, gamma = 0.35)
     assert ((g > 0).sum(axis=1) <= 3).all() and (g > 0).any(axis=1).mean() > 0.9
-    paper = np.asarray(rrl.run("collision", seed=2, steps=50, record_g=True).g)
+    paper = np.asarray(rrl.run("collision", seed=2, steps=50, record_g=True, preset="paper").g)
     assert (paper > 0).sum(axis=1).mean() > 10  # the local rule: many winners at once
 
 

@@ -250,6 +250,7 @@ def measures(metrics: pd.DataFrame, arena: FreeCells | None = None) -> dict[str,
         return nan if s is None else float(s)
 
     has_r = "r_internal" in metrics
+    has_pose = "x" in metrics and "y" in metrics
     out = {
         "competence": step_or_nan(steps_to_competence(metrics)),
         "lasting": step_or_nan(lasting_competence(metrics)),
@@ -263,7 +264,7 @@ def measures(metrics: pd.DataFrame, arena: FreeCells | None = None) -> dict[str,
         "circling": float(circling(metrics)),
         "bump_and_back_up": bump_and_back_up_rate(metrics),
         "dominant_share": dominant_action(metrics)[1],
-        "distance": distance_travelled(metrics, last=500),
+        "distance": distance_travelled(metrics, last=500) if has_pose else nan,
         "rocking": rocking_index(metrics),
         "hit_streak": float(longest_hit_streak(metrics)),
         "wedged": float(wedged(metrics)),
@@ -275,7 +276,7 @@ def measures(metrics: pd.DataFrame, arena: FreeCells | None = None) -> dict[str,
     for t in CHECKPOINTS:
         out[f"reward@{t}"] = window_mean(metrics, "reward", t)
         out[f"hit@{t}"] = window_mean(metrics, "hit", t)
-    if arena is not None:
+    if arena is not None and has_pose:
         out["coverage"] = coverage(metrics, arena)
         out["span"] = room_span(metrics, arena.bounds)
     return out

@@ -6,7 +6,7 @@ each draws, and ``crates/rrl-sim/README.md`` sums it up):
 * ``furnished``: a 5-8 m x 3.5-6 m room with cabinets, a short interior wall, tables and
   chairs on thin legs (tall tops the car drives under) and low boxes;
 * ``maze``: a floor cut by interior walls into rooms joined by doors of 1.3-2 m;
-* ``hall``: a 10-16 m x 7-12 m hall with pillars in a grid, in rows or scattered;
+* ``hall``: an 8-12 m x 6-9 m hall with pillars in a grid, in rows or scattered;
 * ``forest``: a floor with a forest of thin legs, most far enough apart for the car;
 * ``polygon``: L-, T-, U-shaped, irregular or star-shaped rooms.
 

@@ -11,7 +11,7 @@ from typing import Any
 from . import _rrl
 from .errors import InvalidConfig
 
-__all__ = ["PRESETS", "NetworkConfig", "Preset"]
+__all__ = ["DEFAULT_PRESET", "PRESETS", "NetworkConfig", "Preset"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +60,10 @@ class NetworkConfig:
     """upsilon: decay of the predictor's trace of past states (B.8), in [0, 1]."""
     accum_rate: float = 0.05
     """Rate of weight solidification (eq. 23)."""
+    direct_punishment: float = 0.0
+    """beta, beyond the paper: the share of the teacher's punishment R < 0 that reaches
+    the controller's updates (eq. 24-25) even where the predictor expects it: they use
+    R' + beta * min(R, 0) in place of R'. 0 is the paper's rule; ``robust`` uses 0.3."""
 
     @classmethod
     def paper(cls) -> NetworkConfig:
@@ -68,8 +72,14 @@ class NetworkConfig:
 
     @classmethod
     def preset(cls, name: str) -> NetworkConfig:
-        """A shipped preset by name (:data:`PRESETS`): ``paper`` or ``fast-predictor``."""
+        """A shipped preset by name (:data:`PRESETS`): ``robust``, ``paper`` or
+        ``fast-predictor``."""
         return cls.paper().replace(**_preset(name).changes)
+
+    @classmethod
+    def default(cls) -> NetworkConfig:
+        """The preset a user gets without asking (:data:`DEFAULT_PRESET`, ``robust``)."""
+        return cls.preset(DEFAULT_PRESET)
 
     def validate(self) -> NetworkConfig:
         """Check every field; raises :class:`rrl.InvalidConfig` naming the first bad one."""
@@ -94,7 +104,7 @@ class Preset:
     """A named set of network parameters: the paper's, with ``changes``."""
 
     name: str
-    changes: dict[str, float]
+    changes: dict[str, float | int]
     """The fields that differ from the paper's (Appendix D)."""
     why: str
     """What it is for, and the measurement behind it."""
@@ -116,8 +126,32 @@ PRESETS: dict[str, Preset] = {
         "policy's go from 33/40 to 40/40; exploration at 2000 steps, final reward from "
         "-0.45 to +0.11 and steps to competence reached by 93% of seeds instead of 5%.",
     ),
+    "robust": Preset(
+        "robust",
+        {"n_features": 500, "mu": 0.025, "alpha_out": 0.3, "direct_punishment": 0.3},
+        "The learner that carries to rooms nobody tuned for (docs/RESULTS.md, 'Beyond the "
+        "tuned room'). Four changes from the paper's parameters, each measured on the "
+        "tuning seeds of rrl.arenas' families and ablated in the report: a field of 500 "
+        "feature detectors instead of 250 (room to tell a near obstacle ahead from open "
+        "space: with 250, collision avoidance in leg forests stayed above a third of a "
+        "random policy's hit rate in a third of the runs); the TD predictor's rate mu = "
+        "0.025, fast-predictor's 0.05 per 250 features (with mu = 0.01, R' stays near R "
+        "and whatever the car did while not hitting keeps being reinforced); alpha_out = "
+        "0.3, so the controller follows what the predictor learns; and direct_punishment "
+        "= 0.3, a share of the teacher's punishment that reaches eq. 24-25 even where the "
+        "predictor already expects it (without it, a car repeating a move that hits gets "
+        "R' = 0 once the predictor has learned the hit, and never unlearns the move). "
+        "Collision avoidance (policy 3B) over tuning seeds 0-39 of every family: 97-100% "
+        "of runs end below a third of a random policy's hit rate, none wedged, and it "
+        "learns as rapidly as `paper` in `room`.",
+    ),
 }
-"""Shipped presets. ``paper`` is the default and is never altered to fit a result."""
+"""Shipped presets. ``paper`` is Appendix D, never altered to fit a result; ``robust`` is
+the default (:data:`DEFAULT_PRESET`)."""
+
+DEFAULT_PRESET = "robust"
+"""The preset of an experiment that names none, of ``rrl demo`` and of the shipped
+experiment files; ``paper`` is one word away (``--preset paper``)."""
 
 
 def _preset(name: str) -> Preset:

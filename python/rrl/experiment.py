@@ -21,7 +21,7 @@ from typing import Any
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from . import _rrl
-from .config import PRESETS, NetworkConfig
+from .config import DEFAULT_PRESET, PRESETS, NetworkConfig
 from .errors import InvalidConfig
 from .experiment_sections import (
     ArenaSpec,
@@ -55,9 +55,10 @@ class ExperimentConfig(_Strict):
 
     name: str = "experiment"
     """A label for the run directory and reports."""
-    preset: str = "paper"
-    """Network parameters to start from (``rrl.PRESETS``): ``paper`` (Appendix D, the
-    default) or ``fast-predictor``; fields set in ``[network]`` win over the preset."""
+    preset: str = DEFAULT_PRESET
+    """Network parameters to start from (``rrl.PRESETS``): ``robust`` (the default),
+    ``paper`` (Appendix D) or ``fast-predictor``; fields set in ``[network]`` win over
+    the preset."""
     steps: int = Field(2000, ge=1, le=10**8)
     """Control steps to run."""
     seed: int = Field(0, ge=0, lt=2**64)
@@ -79,9 +80,9 @@ class ExperimentConfig(_Strict):
     @model_validator(mode="before")
     @classmethod
     def _fill_from_preset(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or "preset" not in data:
+        if not isinstance(data, dict):
             return data
-        name = data["preset"]
+        name = data.get("preset", DEFAULT_PRESET)
         if name not in PRESETS:
             raise ValueError(f"unknown preset `{name}`; presets: {', '.join(PRESETS)}")
         network = dict(data.get("network") or {})

@@ -25,8 +25,12 @@ use crate::{Error, Network, NetworkConfig, NetworkState, NoiseRng};
 
 /// The first eight bytes of every checkpoint.
 pub const MAGIC: [u8; 8] = *b"RRLCKPT\0";
-/// The format version this build writes and reads.
-pub const FORMAT_VERSION: u16 = 1;
+/// The format version this build writes; it reads this one and every earlier one.
+///
+/// - 1: the configuration of Appendix D's parameters;
+/// - 2: the configuration also holds `direct_punishment` (a version-1 checkpoint loads
+///   with it at 0, the paper's rule, which is what it was saved with).
+pub const FORMAT_VERSION: u16 = 2;
 const HEADER: usize = 8 + 2 + 2 + 8 + 4;
 
 #[derive(Serialize, Deserialize)]
@@ -35,6 +39,75 @@ struct Payload {
     state: NetworkState,
     rng: [u8; 32],
     rng_spare: Option<u32>,
+}
+
+/// Version 1's payload: the configuration without the fields version 2 added.
+#[derive(Deserialize)]
+struct PayloadV1 {
+    config: ConfigV1,
+    state: NetworkState,
+    rng: [u8; 32],
+    rng_spare: Option<u32>,
+}
+
+/// [`NetworkConfig`] as version 1 stored it, field for field in that order.
+#[derive(Deserialize)]
+struct ConfigV1 {
+    n_inputs: usize,
+    n_features: usize,
+    n_actions: usize,
+    neighborhood: usize,
+    local_neighborhood: usize,
+    gamma: f32,
+    p_in: f32,
+    p_out: f32,
+    noise_f: f32,
+    noise_a: f32,
+    scale: f32,
+    offset: f32,
+    alpha: f32,
+    alpha_out: f32,
+    tau: f32,
+    tau_out: f32,
+    lambda: f32,
+    mu: f32,
+    upsilon: f32,
+    accum_rate: f32,
+}
+
+impl From<PayloadV1> for Payload {
+    fn from(p: PayloadV1) -> Self {
+        let c = p.config;
+        let config = NetworkConfig {
+            n_inputs: c.n_inputs,
+            n_features: c.n_features,
+            n_actions: c.n_actions,
+            neighborhood: c.neighborhood,
+            local_neighborhood: c.local_neighborhood,
+            gamma: c.gamma,
+            p_in: c.p_in,
+            p_out: c.p_out,
+            noise_f: c.noise_f,
+            noise_a: c.noise_a,
+            scale: c.scale,
+            offset: c.offset,
+            alpha: c.alpha,
+            alpha_out: c.alpha_out,
+            tau: c.tau,
+            tau_out: c.tau_out,
+            lambda: c.lambda,
+            mu: c.mu,
+            upsilon: c.upsilon,
+            accum_rate: c.accum_rate,
+            direct_punishment: 0.0,
+        };
+        Payload {
+            config,
+            state: p.state,
+            rng: p.rng,
+            rng_spare: p.rng_spare,
+        }
+    }
 }
 
 /// Encode a network as checkpoint bytes.
@@ -68,8 +141,8 @@ pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
         return bad("truncated header");
     }
     let version = u16::from_le_bytes([bytes[8], bytes[9]]);
-    if version != FORMAT_VERSION {
-        return bad("unsupported format version (this build reads version 1)");
+    if version == 0 || version > FORMAT_VERSION {
+        return bad("unsupported format version (this build reads versions 1 and 2)");
     }
     if bytes[10] != 0 || bytes[11] != 0 {
         return bad("reserved header bytes are not zero");
@@ -89,7 +162,11 @@ pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
     if crc32(body) != u32::from_le_bytes(crc) {
         return bad("checksum mismatch (the file is corrupted)");
     }
-    let Ok(p) = postcard::from_bytes::<Payload>(body) else {
+    let decoded = match version {
+        1 => postcard::from_bytes::<PayloadV1>(body).map(Payload::from),
+        _ => postcard::from_bytes::<Payload>(body),
+    };
+    let Ok(p) = decoded else {
         return bad("payload does not decode");
     };
     Network::from_parts(p.config, p.state, NoiseRng::from_state(p.rng, p.rng_spare))

@@ -61,6 +61,13 @@ pub struct NetworkConfig {
     pub upsilon: f32,
     /// Rate of weight solidification (eq. 23). Paper: 0.05.
     pub accum_rate: f32,
+    /// β, beyond the paper: the share of the teacher's punishment that reaches the
+    /// controller's updates (eq. 24-25) even where the predictor already expects it.
+    /// They use `R' + β·min(R, 0)` in place of R'; the predictor (B.5) and
+    /// solidification (eq. 21) keep R'. Paper: 0 (the rule as written); the `robust`
+    /// preset: 0.3. DEVIATIONS.md has why.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub direct_punishment: f32,
 }
 
 impl NetworkConfig {
@@ -87,6 +94,7 @@ impl NetworkConfig {
             mu: 0.01,
             upsilon: 0.5,
             accum_rate: 0.05,
+            direct_punishment: 0.0,
         }
     }
 
@@ -166,6 +174,7 @@ impl NetworkConfig {
             ("alpha_out", self.alpha_out),
             ("mu", self.mu),
             ("accum_rate", self.accum_rate),
+            ("direct_punishment", self.direct_punishment),
         ] {
             if !(x.is_finite() && (0.0..=MAX_RATE).contains(&x)) {
                 return bad(name, "finite and in [0, 1000]");

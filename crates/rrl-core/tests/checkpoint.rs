@@ -131,7 +131,7 @@ fn the_json_export_holds_the_spec_keys_and_round_trips_the_state() {
     let mut net = Network::new(NetworkConfig::with_sizes(4, 10, 3), 3).unwrap();
     advance_small(&mut net);
     let doc: serde_json::Value = serde_json::from_str(&checkpoint::to_json(&net)).unwrap();
-    assert_eq!(doc["format_version"], 1);
+    assert_eq!(doc["format_version"], FORMAT_VERSION);
     for key in [
         "w_in",
         "mask_in",
@@ -159,4 +159,24 @@ fn advance_small(net: &mut Network) {
     for t in 0..20 {
         net.step(&[(t % 4) as f32 / 4.0; 4], Some(0.8)).unwrap();
     }
+}
+
+/// A version-1 checkpoint (written before `direct_punishment` existed: 22 x 40 x 6,
+/// seed 3, saved after step 49 of `advance`) loads with the paper's rule and continues
+/// as the build that wrote it did: these are the actions it took at steps 50-79.
+#[test]
+fn a_version_1_checkpoint_loads_and_continues_as_it_was_saved() {
+    let bytes = include_bytes!("data/checkpoint_v1.rrl");
+    assert_eq!(u16::from_le_bytes([bytes[8], bytes[9]]), 1);
+    let mut net = checkpoint::decode(bytes).unwrap();
+    assert_eq!(net.config().direct_punishment, 0.0);
+    assert_eq!(net.config().n_features, 40);
+    let expected = [
+        2, 4, 5, 3, 2, 2, 0, 2, 5, 1, 2, 2, 4, 2, 4, 2, 4, 2, 5, 2, 4, 2, 1, 4, 1, 4, 2, 5, 1, 0,
+    ];
+    assert_eq!(advance(&mut net, 50, 80), expected);
+    // Saved again, it is a version-2 checkpoint that decodes to the same network.
+    let again = checkpoint::encode(&net);
+    assert_eq!(u16::from_le_bytes([again[8], again[9]]), FORMAT_VERSION);
+    assert_eq!(checkpoint::decode(&again).unwrap().state(), net.state());
 }

@@ -26,7 +26,13 @@ fn config() -> impl Strategy<Value = NetworkConfig> {
                     0.0f32..4.0,
                     0.0f32..4.0,
                 ),
-                (0.0f32..=1.0, 0.0f32..0.05, 0.0f32..=1.0, 0.0f32..0.5),
+                (
+                    0.0f32..=1.0,
+                    0.0f32..0.05,
+                    0.0f32..=1.0,
+                    0.0f32..0.5,
+                    0.0f32..2.0,
+                ),
             )
         })
         .prop_map(|((n_in, n_feat, n_act, nb, lnb), a, b, c)| NetworkConfig {
@@ -50,6 +56,7 @@ fn config() -> impl Strategy<Value = NetworkConfig> {
             mu: c.1,
             upsilon: c.2,
             accum_rate: c.3,
+            direct_punishment: c.4,
         })
 }
 

@@ -79,6 +79,8 @@ impl Reference {
                 s.solid[j] += rr.max(0.0) * s.g[j];
                 m[j] = libm::expf(-c.accum_rate * s.solid[j]);
             }
+            // Beyond SPEC 1.2: eq. 24-25 learn from R' + β·min(R, 0) (`direct_punishment`).
+            let rr = rr + c.direct_punishment * r.min(0.0);
             for j in 0..nf {
                 let mut sum = 0.0f32;
                 for i in 0..ni {
@@ -339,6 +341,31 @@ fn edge_columns_that_sum_to_zero_are_reset() {
     assert!(
         RESETS.load(Ordering::Relaxed) > before,
         "no column summed to 0: the reset path was not exercised"
+    );
+}
+#[test]
+fn direct_punishment_reaches_eq_24_and_25_as_written() {
+    // The `robust` preset's beta on the paper's network, and a large beta on a small
+    // one; punishments and rewards as the collision teacher gives them.
+    let mut c = NetworkConfig::paper();
+    c.direct_punishment = 0.3;
+    run_gen(
+        c,
+        12,
+        400,
+        &|d| d.unit(),
+        &|d| if d.bernoulli(0.3) { -1.0 } else { 0.8 },
+        true,
+    );
+    let mut c = cfg(7, 30, 4);
+    c.direct_punishment = 2.0;
+    run_gen(
+        c,
+        13,
+        400,
+        &|d| d.unit(),
+        &|d| if d.bernoulli(0.3) { -1.0 } else { 0.8 },
+        true,
     );
 }
 #[test]

@@ -13,7 +13,7 @@ use crate::error::{IntoPyResult, Kind, raise};
 /// Names of the float parameters, as Python spells them, with a setter each.
 type FloatField = (&'static str, fn(&mut NetworkConfig) -> &mut f32);
 
-const FLOATS: [FloatField; 15] = [
+const FLOATS: [FloatField; 16] = [
     ("gamma", |c| &mut c.gamma),
     ("p_in", |c| &mut c.p_in),
     ("p_out", |c| &mut c.p_out),
@@ -29,6 +29,7 @@ const FLOATS: [FloatField; 15] = [
     ("mu", |c| &mut c.mu),
     ("upsilon", |c| &mut c.upsilon),
     ("accum_rate", |c| &mut c.accum_rate),
+    ("direct_punishment", |c| &mut c.direct_punishment),
 ];
 
 type SizeField = (&'static str, fn(&mut NetworkConfig) -> &mut usize);

@@ -130,7 +130,7 @@ fn golden_fingerprint_of_the_first_draws() {
     assert_eq!(h, GOLDEN, "{h:#018x}");
 }
 
-const GOLDEN: u64 = 0xbbbc_8b28_1e92_6ac1;
+const GOLDEN: u64 = 0xacab_69a7_a311_f899;
 
 /// True when `p` is inside the closed polyline of wall segments (even-odd rule on
 /// a ray towards +x).

@@ -105,6 +105,13 @@ impl Network {
                 r,
                 c.accum_rate,
             );
+            // The controller's learning signal: R', plus the share β of a punishment that
+            // the predictor does not cancel (`direct_punishment`; exactly R' when β = 0).
+            let r_ctrl = if c.direct_punishment > 0.0 {
+                r + c.direct_punishment * reward.min(0.0)
+            } else {
+                r
+            };
             // 7.4 Input weights (eq. 24, 12), in the pass that first applies the previous
             // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
             // to the next step's eq. 1, unless a column summed to 0.
@@ -112,14 +119,14 @@ impl Network {
             let d = &mut self.deferred;
             let trace = d.pending_trace(&st.g, self.kappa);
             let syn = &mut self.synapses;
-            let empty_column = syn.learn(k, trace, m, c.alpha * r, &mut sc.learn_in);
+            let empty_column = syn.learn(k, trace, m, c.alpha * r_ctrl, &mut sc.learn_in);
             if empty_column {
                 syn.normalize(&st.mask_in, &sc.fan_in, &sc.learn_in);
             }
             (d.scale, d.trace) = (!empty_column, false);
             // 7.5 Output weights (eq. 25, 13).
             self.output
-                .learn(m, c.alpha_out * r, &sc.fan_out, &mut sc.learn_out);
+                .learn(m, c.alpha_out * r_ctrl, &sc.fan_out, &mut sc.learn_out);
         }
 
         // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.

@@ -1,6 +1,6 @@
 //! `hall`: a large hall with pillars (layer both).
 //!
-//! A 10-16 m × 7-12 m hall. Its pillars are all alike: square boxes of side
+//! An 8-12 m × 6-9 m hall. Its pillars are all alike: square boxes of side
 //! 0.2-0.6 m or circles of diameter 0.2-0.6 m; arranged as a grid (spacing 2-4 m
 //! along each axis, probability 0.4), one or two rows along the hall (spacing
 //! 2-4 m, probability 0.3), or 6-20 scattered; always at least [`GAP`] from each
@@ -17,7 +17,7 @@ const TRIES: usize = 50;
 
 /// Draws a hall.
 pub(crate) fn draw(rng: &mut SimRng) -> Draft {
-    let (w, h) = (uniform_in(rng, 10.0, 16.0), uniform_in(rng, 7.0, 12.0));
+    let (w, h) = (uniform_in(rng, 8.0, 12.0), uniform_in(rng, 6.0, 9.0));
     let hall = Rect {
         lo: [0.0, 0.0],
         hi: [w, h],

@@ -8,7 +8,7 @@
 //! | --- | --- |
 //! | `furnished` | a 5-8 m × 3.5-6 m room; 1-4 cabinets (layer both, 0.35-0.6 deep, 0.6-1.8 long) against the walls; with probability 0.6 a short interior wall (0.8-2 m) from a wall; 1-2 tables (tall top 0.8-1.6 × 0.6-0.9 m, four legs r 0.015-0.03 m) with 0-4 chairs drawn up to them; 0-2 more chairs (seat 0.4-0.5 m, legs r 0.01-0.02 m); 0-3 low boxes (floor, sides 0.2-0.6 m) |
 //! | `maze` | a 6-10 m × 5-8 m floor cut by interior walls into a grid of 2-4 × 2-3 rooms of 1.7-3.2 m joined by a random spanning tree and 10% more openings (loops); each opening a door of 1.3-2 m, or the whole wall removed (15%) |
-//! | `hall` | a 10-16 m × 7-12 m hall with pillars (layer both), all square boxes of side 0.2-0.6 m or all circles of diameter 0.2-0.6 m: a grid (spacing 2-4 m), one or two rows along the hall, or 6-20 scattered; at least 1.2 m between pillars and from the walls |
+//! | `hall` | an 8-12 m × 6-9 m hall with pillars (layer both), all square boxes of side 0.2-0.6 m or all circles of diameter 0.2-0.6 m: a grid (spacing 2-4 m), one or two rows along the hall, or 6-20 scattered; at least 1.2 m between pillars and from the walls |
 //! | `forest` | a 5-9 m × 4-7 m floor with a forest of single legs (r 0.01-0.03 m, up to 0.8-1.6 per m², at least 0.5-0.8 m apart edge to edge, 0.3 m from the walls) and 0-4 tables or chairs (tall top on four legs) |
 //! | `polygon` | a non-rectangular room: an L, T or U, or an irregular shape, of blocks 1.6-3 m on a 3 × 3 grid (walls along the union's boundary); or a star-shaped concave polygon of 7-11 corners at 2-4.5 m from its centre; 0-2 low boxes |
 //!
