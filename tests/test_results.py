@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from rrl import cli, methods, study
+from rrl import beyond, cli, methods, study
 
 
 @pytest.fixture(scope="module")
@@ -33,6 +33,9 @@ def test_the_document_has_every_section_and_figure(written: Path) -> None:
         "## What makes it rapid: ablations",
         "## Sensitivity: learning parameters and geometry",
         "## Tuned",
+        "## Beyond the tuned room",
+        "### `robust` against the targets",
+        "### What each change of `robust` does",
         "## Commands",
     ):
         assert heading in text, heading
@@ -43,6 +46,10 @@ def test_the_document_has_every_section_and_figure(written: Path) -> None:
         assert m.name in text if m.available() else "Not run here: " in text, m.name
     for label in study.ABLATIONS:
         assert label in text
+    for label in beyond.ABLATIONS:
+        assert label in text
+    for place in beyond.PLACES:
+        assert f"| {place} |" in text, place
     assert "--seeds 1 --steps 150" in text
 
 

@@ -99,7 +99,7 @@ def localist_network(config: LocalistConfig | None = None, seed: int = 0) -> _rr
 
 
 def localist(
-    arena: str = "room",
+    arena: str | _rrl.Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,
@@ -214,7 +214,7 @@ class _ActorCritic:
 
 
 def backprop(
-    arena: str = "room",
+    arena: str | _rrl.Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,

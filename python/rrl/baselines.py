@@ -41,7 +41,7 @@ def _row(t: int, r: float, a: int, out: _rrl.StepOutcome) -> Row:
 
 
 def random_policy(
-    arena: str = "room",
+    arena: str | _rrl.Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,
@@ -90,7 +90,7 @@ def _state(reading: _rrl.Reading, bins: Sequence[float]) -> int:
 
 
 def q_learning(
-    arena: str = "room",
+    arena: str | _rrl.Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,
@@ -160,7 +160,7 @@ def sonar_tile_coding(cfg: SarsaLambdaConfig) -> TileCoding:
 
 
 def sarsa_lambda(
-    arena: str = "room",
+    arena: str | _rrl.Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,

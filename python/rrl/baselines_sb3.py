@@ -27,6 +27,7 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 import pandas as pd
 
+from ._rrl import Arena
 from .baselines import COLUMNS, Row
 from .env import CarEnv, Obs
 from .errors import MissingDependency
@@ -150,7 +151,7 @@ def _torch_threads(torch: Any, n: int) -> Iterator[None]:
         torch.set_num_threads(before)
 
 
-def _env(arena: str, teacher: str, seed: int, obs_mode: str) -> StepRecorder:
+def _env(arena: str | Arena, teacher: str, seed: int, obs_mode: str) -> StepRecorder:
     car = CarEnv(arena, teacher=teacher, obs_mode=obs_mode, max_episode_steps=None)
     return StepRecorder(car, world_seed(seed))
 
@@ -160,7 +161,7 @@ def _metrics(env: StepRecorder, steps: int) -> pd.DataFrame:
 
 
 def dqn(
-    arena: str = "room",
+    arena: str | Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,
@@ -195,7 +196,7 @@ def dqn(
 
 
 def ppo(
-    arena: str = "room",
+    arena: str | Arena = "room",
     teacher: str = "policy3b",
     steps: int = 2000,
     seed: int = 0,

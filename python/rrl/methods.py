@@ -27,7 +27,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from . import analysis
+from . import _rrl, analysis, arenas
 
 TEACHERS = {"collision": "policy3b", "exploration": "exploration"}
 """The teacher of each of the paper's experiments (both in ``room``)."""
@@ -80,12 +80,20 @@ class MethodRun:
     seed: int
     steps: int
     path: str
+    arena: str = "room"
+    """``room``, or a family of ``rrl.arenas`` whose arena ``seed`` the run drives in."""
+
+
+def arena_of(name: str, seed: int) -> str | _rrl.Arena:
+    """A shipped arena by name, or arena ``seed`` of family ``name``."""
+    return _rrl.Arena.family(name, seed) if name in arenas.FAMILIES else name
 
 
 def _execute(task: MethodRun) -> str:
     fn = task.method.resolve()
+    arena = arena_of(task.arena, task.seed)
     t0 = time.perf_counter()
-    metrics = fn(arena="room", teacher=TEACHERS[task.experiment], steps=task.steps, seed=task.seed)
+    metrics = fn(arena=arena, teacher=TEACHERS[task.experiment], steps=task.steps, seed=task.seed)
     wall = time.perf_counter() - t0
     table = pa.Table.from_pandas(metrics, preserve_index=False)
     meta = {**(table.schema.metadata or {}), b"rrl": json.dumps({"wall_time": wall}).encode()}
@@ -109,14 +117,17 @@ def run_methods(
     steps: int,
     out: Path,
     workers: int = 2,
+    arena: str = "room",
 ) -> list[MethodRun]:
     """Run every (method, experiment, seed) not cached yet, and return all the runs. A
     method that cannot run here (torch missing) is still reported when every one of
-    its runs is in the cache, and left out otherwise."""
+    its runs is in the cache, and left out otherwise. ``arena``: ``room``, or a family
+    (each seed drives in that seed's arena of the family)."""
     runs = []
     for m in methods:
+        base = out / _slug(m.name) if arena == "room" else out / _slug(m.name) / arena
         mine = [
-            MethodRun(m, e, s, steps, str(out / _slug(m.name) / e / f"seed-{s}.parquet"))
+            MethodRun(m, e, s, steps, str(base / e / f"seed-{s}.parquet"), arena)
             for e in experiments
             for s in seeds
         ]
@@ -145,8 +156,10 @@ def method_measures(runs: Sequence[MethodRun]) -> pd.DataFrame:
             "method": r.method.name,
             "kind": r.method.kind,
             "experiment": r.experiment,
+            "arena": r.arena,
             "seed": r.seed,
             "us_per_step": 1e6 * meta["wall_time"] / len(metrics),
         }
-        rows.append({**row, **analysis.measures(metrics)})
+        place = _rrl.Arena.load(arena_of(r.arena, r.seed))
+        rows.append({**row, **analysis.measures(metrics, place)})
     return pd.DataFrame(rows)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import _rrl, claims, methods, plots, study, study_plots
+from . import _rrl, beyond, beyond_tables, claims, methods, plots, study, study_plots
 from .results_tables import (
     EXPERIMENTS,
     MAIN_VARIANT,
@@ -59,7 +59,14 @@ def write_results(
     }
     first = _rrl.Network.load(_run_dirs(frame, vs, "collision", "paper")[0] / "network.rrl")
     detectors = plots.feature_table_markdown(plots.feature_table(first.state()))
-    text = _document(m, mm, fig5, detectors, figures, seeds, steps)
+    progress(
+        f"beyond the tuned room: {len(beyond.settings())} learners, {len(beyond.PLACES)} places"
+    )
+    bm = beyond.run(runs / "beyond", steps, beyond.SEEDS[:seeds], workers=workers)
+    bm.to_csv(runs / "beyond_measures.csv", index=False)
+    text = _document(
+        m, mm, fig5, detectors, figures, seeds, steps, beyond_tables.section(bm, steps)
+    )
     doc.write_text(text)
     return doc
 
@@ -117,6 +124,7 @@ def _document(
     figures: dict[str, str],
     seeds: int,
     steps: int,
+    beyond_section: str,
 ) -> str:
     unavailable = [x.name for x in methods.METHODS if x.name not in set(mm["method"])]
     machine = f"{platform.machine()}, Python {platform.python_version()}"
@@ -183,6 +191,7 @@ def _document(
         _md(group_table(m, mm, "tuned")),
         _md(tuned_claims(m)),
     ]
+    parts.append(beyond_section)
     parts.append(
         "## Commands\n\n```\n"
         "pip install '.[sb3]'                            # torch, for the DQN and PPO rows\n"
