@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import rrl
 from rrl import cli, demo
 
 
@@ -24,7 +25,10 @@ def test_demo_runs_the_simulator_and_writes_figures(
 ) -> None:
     out = tmp_path / "demo"
     assert cli.main(["demo", "--steps", "200", "--out", str(out)]) == 0
-    assert "collision avoidance" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "collision avoidance" in printed
+    assert "`robust` (the default) beside `paper`" in printed and "What to look for" in printed
+    assert rrl.load(out).config.preset == "robust"
     for name in ("config.json", "metrics.parquet", "network.npz", "figures/reinforcement.png"):
         assert (out / name).stat().st_size > 0, name
 

@@ -110,30 +110,54 @@ def main(steps: int = 2000, seed: int = 0, block: int = 100) -> DemoResult:
 
 def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | None = None) -> Path:
     """The main demo: collision avoidance (policy 3B) in the simulated room of the
-    paper's Figure 8. Prints the learning curve and the hit rate, writes the run
-    directory with its figures, and returns its path."""
+    paper's Figure 8, with the default preset (``robust``) and, beside it, the paper's
+    parameters on the same seed. Prints both learning curves and what to look for,
+    writes the ``robust`` run's directory with its figures, and returns its path."""
+    from .config import DEFAULT_PRESET
     from .runs import run
 
-    r = run("collision", seed=seed, steps=steps)
-    m = r.metrics
-    print(f"rrl demo: collision avoidance in `room`, policy 3B, seed {seed}, {steps} steps")
-    print(f"(ran in {r.wall_time * 1e3:.0f} ms; reward: hit -1.0, otherwise +0.8)")
-    print(f"{'steps':>13s}  {'reward':>7s} {'R-prime':>7s}  hits")
-    for start in range(0, len(m) - block + 1, block):
-        part = m.iloc[start : start + block]
-        reward, r_int = float(part["reward"].mean()), float(part["r_internal"].mean())
-        bar = "#" * round((reward + 1.0) / 1.8 * 30)
-        print(
-            f"{start:5d}-{start + block - 1:5d}  {reward:+.3f} {r_int:+.3f}  "
-            f"{int(part['hit'].sum()):3d}  {bar}"
-        )
-    path = r.save(out or Path("runs/demo"))
+    mine = run("collision", seed=seed, steps=steps)
+    paper = run("collision", seed=seed, steps=steps, preset="paper")
+    print(f"rrl demo: collision avoidance in `room`, policy 3B (hit -1.0, else +0.8), seed {seed}")
+    print(
+        f"`{DEFAULT_PRESET}` (the default) beside `paper` (Appendix D), {steps} steps each, "
+        f"{(mine.wall_time + paper.wall_time) * 1e3:.0f} ms in all"
+    )
+    print(f"{'':13s}  {DEFAULT_PRESET:^22s}  {'paper':^22s}")
+    columns = f"{'reward':>7s} {'R-prime':>7s} {'hits':>5s}"
+    print(f"{'steps':>13s}  {columns}   {columns}")
+    for start in range(0, steps - block + 1, block):
+        cells = []
+        for r in (mine, paper):
+            part = r.metrics.iloc[start : start + block]
+            cells.append(
+                f"{part['reward'].mean():+.3f} {part['r_internal'].mean():+.3f} "
+                f"{int(part['hit'].sum()):5d}"
+            )
+        print(f"{start:5d}-{start + block - 1:5d}  {cells[0]}   {cells[1]}")
+    print(LOOK_FOR)
+    path = mine.save(out or Path("runs/demo"))
     try:
         from . import plots
 
-        arena = r.world().arena
-        plots.save_all(m, r.network.state(), arena.obstacles(), arena.bounds, path / "figures")
+        arena = mine.world().arena
+        plots.save_all(
+            mine.metrics, mine.network.state(), arena.obstacles(), arena.bounds, path / "figures"
+        )
     except ImportError as e:  # matplotlib missing
         print(f"(no figures: {e})")
     print(f"wrote {path} (config.json, metrics.parquet, network.npz, figures/)")
     return path
+
+
+LOOK_FOR = """What to look for:
+- hits per 100 steps fall to 0 within the first one or two hundred steps and stay
+  there (a car that does not know the room hits on 10-20 of 100 steps);
+- R' (the internal reinforcement) leaves R once the predictor starts to anticipate:
+  a car that stops hitting earns R = +0.8 every step, and R' falls towards 0 because
+  that is now expected (eq. 20); learning then slows down, as the paper says;
+- `paper` learns too, more slowly, and some of its runs never stop hitting: they
+  settle into bump-and-back-up cycles (this seed is one; docs/RESULTS.md has 20 seeds,
+  and `rrl run collision --preset paper --seed N` runs one).
+runs/demo/figures/ has the curves, the car's paths (first and last 100 steps) and the
+learned feature detectors."""
