@@ -107,7 +107,7 @@ def _plot_run(path: Path, gif: bool = False) -> list[Path]:
     written = plots.save_all(
         r.metrics,
         r.network.state(),
-        arena.obstacles(),
+        arena,
         arena.bounds,
         path / "figures",
         g_history=r.g,

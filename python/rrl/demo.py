@@ -141,9 +141,7 @@ def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | Non
         from . import plots
 
         arena = mine.world().arena
-        plots.save_all(
-            mine.metrics, mine.network.state(), arena.obstacles(), arena.bounds, path / "figures"
-        )
+        plots.save_all(mine.metrics, mine.network.state(), arena, arena.bounds, path / "figures")
     except ImportError as e:  # matplotlib missing
         print(f"(no figures: {e})")
     print(f"wrote {path} (config.json, metrics.parquet, network.npz, figures/)")
@@ -159,5 +157,10 @@ LOOK_FOR = """What to look for:
 - `paper` learns too, more slowly, and some of its runs never stop hitting: they
   settle into bump-and-back-up cycles (this seed is one; docs/RESULTS.md has 20 seeds,
   and `rrl run collision --preset paper --seed N` runs one).
+- under policy 3B every move that does not hit earns the same +0.8, so a car that has
+  learned often settles into a small loop, or rocks back and forth in place: the paths
+  figure shows which, with the coverage of the floor and the rocking index (the share of
+  the last 200 steps spent undoing the previous move). `rrl run exploration` rewards
+  straight runs instead.
 runs/demo/figures/ has the curves, the car's paths (first and last 100 steps) and the
 learned feature detectors."""

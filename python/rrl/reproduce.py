@@ -67,7 +67,7 @@ def reproduce(
     arena = _rrl.Arena.load("room")
     for exp, run_dir in first.items():
         m0 = pd.read_parquet(run_dir / "metrics.parquet")
-        plots.paths(m0, arena.obstacles(), arena.bounds, path=figs / f"{exp}_paths.png")
+        plots.paths(m0, arena, arena.bounds, path=figs / f"{exp}_paths.png")
     net = _rrl.Network.load(first["collision"] / "network.rrl")
     features = plots.feature_table_markdown(plots.feature_table(net.state()))
 

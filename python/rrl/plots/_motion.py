@@ -58,6 +58,7 @@ def paths(
     run = _one_run(metrics, seed, variant)
     _require(run, ("x", "y"))
     obstacles, bounds = _arena(arena, bounds, run)
+    behaviour = _behaviour(run, arena)
     fig = _figure(10.5, 4.6, ncols=2, sharex=True, sharey=True)
     parts = [("A", "first", run.head(first)), ("B", "last", run.tail(last))]
     for ax, (letter, which, part) in zip(fig.axes, parts, strict=True):
@@ -69,7 +70,8 @@ def paths(
             ax.plot(part["x"].iloc[-1], part["y"].iloc[-1], "s", color=_ACTUAL_COLOUR, ms=5)
         hits = part[_hits(part)]
         ax.plot(hits["x"], hits["y"], "x", color=_HIT_COLOUR, ms=7, mew=2)
-        ax.set_title(f"{letter}: {which} {len(part)} steps ({len(hits)} hits)", fontsize=10)
+        head = f"{letter}: {which} {len(part)} steps ({len(hits)} hits)"
+        ax.set_title(head + (behaviour if letter == "B" else ""), fontsize=10)
         ax.set_xlabel("x (m)")
     fig.axes[0].set_ylabel("y (m)")
     handles = _legend_handles(obstacles)
@@ -158,6 +160,24 @@ def animate(
             label.set_text(f"step {int(steps[i]):>5}{act}{'  HIT' if hit[i] else ''}")
             writer.grab_frame()
     return Path(path)
+
+
+def _behaviour(run: pd.DataFrame, arena: Any) -> str:
+    """What the car did at the end of the run, as a second title line for panel B: the
+    coverage and distance of the last 500 steps, the rocking index of the last 200 and
+    the longest run of hits (measured when ``arena`` is an ``rrl.Arena``)."""
+    if not callable(getattr(arena, "free_cells", None)):
+        return ""
+    from .. import analysis
+
+    cover = analysis.coverage(run, arena)
+    moved = analysis.distance_travelled(run, last=500)
+    rock = analysis.rocking_index(run)
+    streak = analysis.longest_hit_streak(run)
+    return (
+        f"\nlast 500: {100 * cover:.0f}% of the floor, {moved:.0f} m; "
+        f"rocking {100 * rock:.0f}%; hits in a row {streak}"
+    )
 
 
 def _broken_path(run: pd.DataFrame) -> tuple[FloatArray, FloatArray]:
