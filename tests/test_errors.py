@@ -43,7 +43,8 @@ def test_bad_parameters_name_themselves(params: dict[str, object], exc: type, ma
         (np.zeros(22), float("nan"), rrl.InvalidInput, "reward"),
         (np.zeros(22), 1e300, rrl.InvalidInput, "reward"),
         ("not numbers", None, rrl.InvalidInput, "sequence of numbers"),
-        (np.full(22, np.finfo(np.float32).max), None, rrl.InvalidInput, "exceeds 1e6"),
+        (np.full(22, np.finfo(np.float32).max), None, rrl.InvalidInput, "exceeds 10 "),
+        (np.full(22, 10.5), None, rrl.InvalidInput, "element 0 exceeds 10 "),
         (np.zeros(22), 1e7, rrl.InvalidInput, "reward exceeds"),
     ],
 )
@@ -76,10 +77,10 @@ def test_every_core_error_maps_to_a_named_class() -> None:
 
 
 def test_a_diverging_predictor_is_refused_and_the_state_stays_valid() -> None:
-    # Inputs far outside the coded range [0, 1] (e.g. raw ranges in mm) make the TD
-    # predictor diverge: the step that would overflow is refused, nothing is corrupted.
-    net = rrl.Network(seed=0)
-    x = np.full(22, 3e3, np.float32)
+    # A predictor rate far above the paper's makes the TD predictor diverge: the step
+    # that would overflow is refused, nothing is corrupted.
+    net = rrl.Network(seed=0, mu=100.0)
+    x = np.full(22, 1.0, np.float32)
     raised = False
     for t in range(200):
         try:
@@ -88,7 +89,7 @@ def test_a_diverging_predictor_is_refused_and_the_state_stays_valid() -> None:
             assert "diverged" in str(e)
             raised = True
             break
-    assert raised, "the predictor did not diverge on inputs of 3e3"
+    assert raised, "the predictor did not diverge with mu = 100"
     s = net.state()
     for k, v in s.items():
         assert np.isfinite(v).all(), k

@@ -97,9 +97,12 @@ impl fmt::Display for Error {
             Error::NonFiniteReward => write!(f, "reward is NaN or infinite"),
             Error::InputTooLarge { index } => write!(
                 f,
-                "input element {index} exceeds 1e6 in magnitude (coded inputs lie in [0, 1])"
+                "input element {index} exceeds {} in magnitude (coded inputs lie in [0, 1])",
+                crate::MAX_INPUT
             ),
-            Error::RewardTooLarge => write!(f, "reward exceeds 1e6 in magnitude"),
+            Error::RewardTooLarge => {
+                write!(f, "reward exceeds {:e} in magnitude", crate::MAX_REWARD)
+            }
             Error::TooLarge { what } => write!(f, "`{what}` is too large to allocate"),
             Error::InvalidReading { sonar } => {
                 write!(

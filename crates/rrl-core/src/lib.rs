@@ -57,11 +57,25 @@ pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
 
 /// Largest input magnitude `step` accepts. Coded inputs (SPEC 2) lie in [0, 1]; this
 /// bound, with [`MAX_RATE`] and [`MAX_INTERNAL`], keeps every product of the step finite.
-pub const MAX_INPUT: f32 = 1e6;
+///
+/// It also keeps the network usable after inputs at the bound. G is about as large as
+/// the inputs, B.8's trace W̿ takes it, and B.5 then moves W̄ by μ·R'·W̿ in every
+/// later step: from a trace of 30 or more, ordinary steps could drive the predictor
+/// into divergence, where each step is refused and (a refused step changing nothing)
+/// the trace never decays. With inputs up to 10 and rewards up to [`MAX_REWARD`], 600
+/// networks driven at the bounds all went on accepting ordinary steps
+/// (`tests/errors.rs`); at 30, 4 of them refused every ordinary step.
+pub const MAX_INPUT: f32 = 10.0;
 /// Largest reinforcement magnitude `step` accepts (the paper's lie in [-1, 1]).
 pub const MAX_REWARD: f32 = 1e6;
 /// Largest |R'| a step accepts before it is refused as a diverging predictor.
 pub const MAX_INTERNAL: f32 = 1e9;
+/// Largest |P| a step may leave for the next one (SPEC 1.2 step 11's `p`). Eq. 20
+/// subtracts it from every following R', and only an accepted step replaces it, so a
+/// larger `p` (after rewards near [`MAX_REWARD`], or large inputs) would have every
+/// later step refused for |R'| > [`MAX_INTERNAL`]. With |p| ≤ 10^8 and
+/// |R| ≤ [`MAX_REWARD`], an ordinary next step stays far inside that bound.
+pub const MAX_PREDICTION: f32 = 1e8;
 pub use error::Error;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;

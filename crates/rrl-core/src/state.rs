@@ -14,7 +14,8 @@ pub const SUM_TOLERANCE: f32 = 1e-4;
 /// [`crate::MAX_INPUT`] / [`crate::MAX_REWARD`] cannot produce more (e ≤ I·G·W ≤ 10^12,
 /// G ≤ max Z ≤ 10^6 + noise), and from these bounds no product of the next step can
 /// overflow; a state from outside (`set_state`, a checkpoint) that exceeds them is
-/// refused rather than stepped into infinity.
+/// refused rather than stepped into infinity. `p` is held to what a step may leave,
+/// [`crate::MAX_PREDICTION`].
 pub const STATE_BOUNDS: [(&str, f32); 8] = [
     ("elig_in", 1e13),
     ("elig_out", 1e13),
@@ -23,7 +24,7 @@ pub const STATE_BOUNDS: [(&str, f32); 8] = [
     ("pred_trace", 1e20),
     ("pred_w", 1e30),
     ("solid", 1e30),
-    ("p", 1e37),
+    ("p", crate::MAX_PREDICTION),
 ];
 
 fn bound(key: &str) -> f32 {

@@ -1,6 +1,6 @@
 //! Bad input gets a typed error naming the problem, and leaves the network unchanged.
 
-use rrl_core::{Error, Network, NetworkConfig};
+use rrl_core::{Error, MAX_INPUT, MAX_REWARD, Network, NetworkConfig};
 
 fn net() -> Network {
     Network::new(NetworkConfig::paper(), 0).unwrap()
@@ -153,7 +153,7 @@ fn reset_traces_keeps_weights_and_clears_traces() {
 fn out_of_range_inputs_rewards_and_sizes_are_refused() {
     let mut n = net();
     let mut x = [0.5f32; 22];
-    x[4] = 2.0e6;
+    x[4] = 10.5;
     assert_eq!(
         n.step(&x, None).unwrap_err(),
         Error::InputTooLarge { index: 4 }
@@ -182,9 +182,13 @@ fn out_of_range_inputs_rewards_and_sizes_are_refused() {
 
 #[test]
 fn a_diverging_predictor_is_refused_before_the_state_changes() {
-    // Inputs of 3e3 (outside the coded [0, 1]) make B.5 diverge within a few steps.
-    let mut n = net();
-    let x = [3.0e3f32; 22];
+    // A large μ makes B.5 diverge within a few steps, even on inputs in [0, 1].
+    let c = NetworkConfig {
+        mu: 100.0,
+        ..NetworkConfig::paper()
+    };
+    let mut n = Network::new(c, 0).unwrap();
+    let x = [1.0f32; 22];
     let mut refused = None;
     for t in 0..200 {
         let before = (n.state().clone(), n.rng().clone());
@@ -232,4 +236,114 @@ fn finite_but_absurd_states_are_refused_by_name() {
         Err(Error::InvalidState { key: "elig_in", .. })
     ));
     assert_eq!(n.state(), &good);
+}
+
+/// Ordinary inputs in [0, 1] from a small LCG, and policy 3B-like rewards.
+fn ordinary(seed: &mut u32) -> [f32; 22] {
+    core::array::from_fn(|_| {
+        *seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (*seed >> 8) as f32 / (1u32 << 24) as f32
+    })
+}
+
+/// Runs `extreme` steps (refused ones change nothing), then 200 ordinary steps, and
+/// says how many of the last 100 of those were refused.
+fn refused_after(mut n: Network, extreme: &[([f32; 22], Option<f32>)], seed: u32) -> usize {
+    for (x, r) in extreme {
+        let before = (n.state().clone(), n.rng().clone());
+        if n.step(x, *r).is_err() {
+            assert_eq!((n.state().clone(), n.rng().clone()), before);
+        }
+    }
+    assert!(n.state().validate(n.config()).is_ok());
+    let mut seed = seed;
+    (0..200)
+        .filter(|t| {
+            let r = if t % 3 == 0 { -1.0 } else { 0.8 };
+            n.step(&ordinary(&mut seed), Some(r)).is_err() && *t >= 100
+        })
+        .count()
+}
+
+#[test]
+fn steps_at_the_input_and_reward_bounds_leave_a_network_that_ordinary_steps_can_use() {
+    // Inputs of 1e6 were accepted: P = G·W̄ of such a state, kept as p for the next
+    // eq. 20, exceeded MAX_INTERNAL, and B.8's trace W̿ of about 1e6 made B.5 run the
+    // predictor into divergence; either way every later step was refused.
+    let (b, r) = (MAX_INPUT, MAX_REWARD);
+    let big = [b; 22];
+    let mut one = [0.5f32; 22];
+    one[0] = b;
+    let half = [0.5f32; 22];
+    let cases: [&[([f32; 22], Option<f32>)]; 8] = [
+        &[([1.0e6; 22], None), ([1.0e6; 22], Some(r))],
+        &[(big, None), (big, Some(r))],
+        &[(big, None), (big, Some(-r))],
+        &[(big, None), (big, Some(1.0))],
+        &[
+            (half, None),
+            (half, Some(0.8)),
+            (big, Some(r)),
+            (big, Some(-r)),
+        ],
+        &[(one, None), (one, Some(r)), (one, Some(-r)), (one, Some(r))],
+        &[
+            (half, None),
+            (half, Some(r)),
+            (half, Some(-r)),
+            (half, Some(r)),
+        ],
+        &[
+            (half, None),
+            (half, Some(r)),
+            (half, Some(1e3)),
+            (half, Some(-1e3)),
+        ],
+    ];
+    for (i, case) in cases.iter().enumerate() {
+        assert_eq!(refused_after(net(), case, 7), 0, "case {i}");
+    }
+    // And runs of 1-30 steps at the bounds after 0-49 ordinary ones, with other rates.
+    let mut seed = 11u32;
+    for trial in 0..40u32 {
+        let mut c = NetworkConfig::paper();
+        match trial % 3 {
+            1 => c.mu = 0.05,
+            2 => (c.upsilon, c.lambda) = (0.9, 0.99),
+            _ => {}
+        }
+        let mut n = Network::new(c, u64::from(trial)).unwrap();
+        for t in 0..trial % 50 {
+            let _ = n.step(
+                &ordinary(&mut seed),
+                Some(if t % 3 == 0 { -1.0 } else { 0.8 }),
+            );
+        }
+        let extreme: Vec<_> = (0..1 + trial % 30)
+            .map(|k| {
+                let u = ordinary(&mut seed);
+                let x = core::array::from_fn(|i| match k % 4 {
+                    0 => b,
+                    1 => {
+                        if i == trial as usize % 22 {
+                            b
+                        } else {
+                            0.5
+                        }
+                    }
+                    2 => b * u[i],
+                    _ => {
+                        if u[i] < 0.5 {
+                            b
+                        } else {
+                            -b
+                        }
+                    }
+                });
+                let rewards = [Some(r), Some(-r), None, Some(1.0), Some(1e3), Some(-1e3)];
+                (x, rewards[(u[0] * 6.0) as usize % 6])
+            })
+            .collect();
+        assert_eq!(refused_after(n, &extreme, trial), 0, "trial {trial}");
+    }
 }

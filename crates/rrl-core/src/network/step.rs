@@ -2,7 +2,7 @@
 //! the glue that runs it under the widest instruction set the CPU has.
 
 use crate::simd::Body;
-use crate::{Error, MAX_INTERNAL};
+use crate::{Error, MAX_INTERNAL, MAX_PREDICTION};
 use crate::{activation, lwta, predictor, solidification};
 
 use super::Network;
@@ -65,7 +65,10 @@ impl Network {
         let act = &sc.active[..sc.n_active];
         // 6. Prediction of the new state (B.7), under the W̄ of before this step.
         let p_new = predictor::predict(&sc.g_new, &st.pred_w, act);
-        if !p_new.is_finite() {
+        // A step that does not learn leaves this P as step 11's p: it must be one that
+        // eq. 20 of the next step can take (`MAX_PREDICTION`).
+        let kept = learn && !st.has_prev;
+        if !p_new.is_finite() || (kept && p_new.abs() > MAX_PREDICTION) {
             return Err(Error::NumericalOverflow {
                 quantity: "prediction",
             });
@@ -85,10 +88,11 @@ impl Network {
                 });
             }
             // 7.2 Predictor (B.5), computed aside with step 11's p under it, so that a
-            // diverging predictor is refused before any state changes.
+            // diverging predictor is refused before any state changes, and so is a p
+            // that the next step's eq. 20 could not take (`MAX_PREDICTION`).
             predictor::learn_into(&st.pred_w, &st.pred_trace, c.mu, r, &mut sc.pred_w_new);
             p_after = predictor::predict(&sc.g_new, &sc.pred_w_new, act);
-            if !p_after.is_finite() || !all_finite(&sc.pred_w_new) {
+            if !(p_after.abs() <= MAX_PREDICTION) || !all_finite(&sc.pred_w_new) {
                 return Err(Error::NumericalOverflow {
                     quantity: "prediction",
                 });
