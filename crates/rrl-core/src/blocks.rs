@@ -17,8 +17,9 @@
 //! that four independent sums are in flight in each pass. The padding lanes hold W = e = 0 and are never
 //! reported: every per-feature value loaded for them is 0, which keeps them 0.
 
-use alloc::vec;
 use alloc::vec::Vec;
+
+use crate::{Error, memory};
 
 /// Features per block: four AVX-512 registers of `f32`.
 pub(crate) const L: usize = 64;
@@ -50,37 +51,48 @@ pub(crate) struct Blocked {
 }
 
 impl Blocked {
-    /// All zeros.
-    pub(crate) fn zeros(rows: usize, cols: usize) -> Self {
+    /// All zeros, or `TooLarge { what }` when the memory cannot be had.
+    pub(crate) fn zeros(rows: usize, cols: usize, what: &'static str) -> Result<Self, Error> {
         let nb = blocks_for(cols);
-        Self {
-            data: vec![Block::ZERO; rows * nb],
+        let n = rows.checked_mul(nb).ok_or(Error::TooLarge { what })?;
+        Ok(Self {
+            data: memory::filled(Block::ZERO, n, what)?,
             rows,
             cols,
             nb,
-        }
+        })
     }
 
     /// From a dense row-major `[rows, cols]` matrix (W, e).
-    pub(crate) fn from_rows(src: &[f32], rows: usize, cols: usize) -> Self {
-        let mut m = Self::zeros(rows, cols);
+    pub(crate) fn from_rows(
+        src: &[f32],
+        rows: usize,
+        cols: usize,
+        what: &'static str,
+    ) -> Result<Self, Error> {
+        let mut m = Self::zeros(rows, cols, what)?;
         for r in 0..rows {
             for c in 0..cols {
                 *m.at_mut(r, c) = src[r * cols + c];
             }
         }
-        m
+        Ok(m)
     }
 
     /// From a dense row-major `[cols, rows]` matrix, transposed (W', e' of SPEC 1.1).
-    pub(crate) fn from_columns(src: &[f32], rows: usize, cols: usize) -> Self {
-        let mut m = Self::zeros(rows, cols);
+    pub(crate) fn from_columns(
+        src: &[f32],
+        rows: usize,
+        cols: usize,
+        what: &'static str,
+    ) -> Result<Self, Error> {
+        let mut m = Self::zeros(rows, cols, what)?;
         for c in 0..cols {
             for r in 0..rows {
                 *m.at_mut(r, c) = src[c * rows + r];
             }
         }
-        m
+        Ok(m)
     }
 
     /// Write back as a dense row-major `[rows, cols]` matrix.
@@ -205,18 +217,19 @@ pub(crate) fn store_n<const N: usize>(v: &mut [f32], b: usize, x: &[f32; N]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::vec;
 
     #[test]
     fn dense_round_trips_and_padding() {
         let (rows, cols) = (3, 150);
         let src: Vec<f32> = (0..rows * cols).map(|k| k as f32).collect();
-        let m = Blocked::from_rows(&src, rows, cols);
+        let m = Blocked::from_rows(&src, rows, cols, "m").unwrap();
         assert_eq!(m.nb(), 3);
         assert_eq!(m.block(1, 2)[cols % L..], [0.0; 3 * L - 150][..]);
         let mut back = vec![0.0; rows * cols];
         m.to_rows(&mut back);
         assert_eq!(back, src);
-        let t = Blocked::from_columns(&src, cols, rows);
+        let t = Blocked::from_columns(&src, cols, rows, "t").unwrap();
         assert_eq!(t.at(5, 2), src[2 * cols + 5]);
         t.to_columns(&mut back);
         assert_eq!(back, src);

@@ -13,7 +13,6 @@
 //! state is written through [`write_dense`]; `reset_traces` drops the pending trace
 //! (it sets e to 0) and keeps the pending scale; `set_state` clears both.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::Blocked;
@@ -31,12 +30,12 @@ pub(crate) struct Deferred {
 }
 
 impl Deferred {
-    pub(crate) fn new(n_in: usize) -> Self {
-        Self {
+    pub(crate) fn new(n_in: usize) -> Result<Self, crate::Error> {
+        Ok(Self {
             scale: false,
             trace: false,
-            inputs: vec![0.0; n_in],
-        }
+            inputs: crate::memory::filled(0.0, n_in, "n_inputs")?,
+        })
     }
 
     /// Eq. 14 is left for the next step, with these inputs.

@@ -3,11 +3,11 @@
 //! their reciprocals (eq. 12-13). The dense passes (`projection`), the packed ones
 //! (`packed`, `packed_avx512`) and W' (`output`) share it.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{L, blocks_for};
 use crate::eligibility::TRACE_FLOOR;
+use crate::{Error, memory};
 
 /// Per-feature scratch of `projection::learn_in`, padded to whole blocks (the padding stays 0,
 /// so blocks are copied whole).
@@ -28,16 +28,17 @@ pub(crate) struct LearnScratch {
 }
 
 impl LearnScratch {
-    pub(crate) fn new(n_feat: usize) -> Self {
+    pub(crate) fn new(n_feat: usize) -> Result<Self, Error> {
         let padded = blocks_for(n_feat) * L;
-        Self {
-            rate: vec![0.0; padded],
-            cut: vec![0.0; padded],
-            colsum: vec![0.0; padded],
+        let zeros = || memory::filled(0.0, padded, memory::FEATURES);
+        Ok(Self {
+            rate: zeros()?,
+            cut: zeros()?,
+            colsum: zeros()?,
             n: n_feat,
             clean: false,
             no_cut: false,
-        }
+        })
     }
 
     /// The reciprocals of the column sums left by a pass and [`finish`] (0 for a column that

@@ -39,6 +39,7 @@ mod eligibility;
 mod error;
 mod learn_scratch;
 mod lwta;
+mod memory;
 mod network;
 mod output;
 mod packed;

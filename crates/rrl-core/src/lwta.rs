@@ -15,14 +15,14 @@ pub(crate) struct WindowScratch {
 }
 
 impl WindowScratch {
-    pub(crate) fn new(n_feat: usize, r_max: usize) -> Self {
+    pub(crate) fn new(n_feat: usize, r_max: usize) -> Result<Self, crate::Error> {
         let len = n_feat.div_ceil(LANES) * LANES + 2 * r_max;
-        let v = alloc::vec![0.0; len];
-        Self {
-            padded: v.clone(),
-            prefix: v.clone(),
-            suffix: v,
-        }
+        let zeros = || crate::memory::filled(0.0, len, crate::memory::FEATURES);
+        Ok(Self {
+            padded: zeros()?,
+            prefix: zeros()?,
+            suffix: zeros()?,
+        })
     }
 }
 
@@ -225,7 +225,7 @@ mod tests {
                 .map(|_| if rng.bernoulli(0.3) { 0.0 } else { rng.unit() })
                 .collect();
             for r in 0..20 {
-                let mut s = WindowScratch::new(x.len(), 19);
+                let mut s = WindowScratch::new(x.len(), 19).unwrap();
                 let mut out = alloc::vec![0.0; x.len()];
                 window_max(&x, r, &mut s, &mut out);
                 for (j, &o) in out.iter().enumerate() {
@@ -252,7 +252,7 @@ mod tests {
     fn eq2_and_eq3_by_hand() {
         // N = 2, N' = 1, γ = 0.35.
         let f = [0.1, 0.5, 0.2, 0.0, 0.0, 0.3, 0.3, 0.0];
-        let mut s = WindowScratch::new(f.len(), 2);
+        let mut s = WindowScratch::new(f.len(), 2).unwrap();
         let mut tmp = [0.0; 8];
         let mut win = [false; 8];
         winners(&f, 2, &mut s, &mut tmp, &mut win);

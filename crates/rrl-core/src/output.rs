@@ -9,13 +9,13 @@
 //! loops; the passes of W (`projection::learn_in`, `normalize_in`) serve both. The
 //! dense layout is written back only when the state is read (`view`).
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, load};
 use crate::eligibility::flush;
 use crate::learn_scratch::LearnScratch;
 use crate::projection;
+use crate::{Error, memory};
 
 /// W'ᵀ, e'ᵀ and the mask, `[n_act, n_feat]`.
 #[derive(Debug, Clone)]
@@ -42,16 +42,22 @@ fn transpose<T: Copy>(src: &[T], rows: usize, cols: usize, dst: &mut [T]) {
 
 impl Output {
     /// From SPEC 1.1's feature-major `w_out`, `elig_out`, `mask_out`.
-    pub(crate) fn from_dense(w: &[f32], e: &[f32], mask: &[bool], n_feat: usize) -> Self {
+    pub(crate) fn from_dense(
+        w: &[f32],
+        e: &[f32],
+        mask: &[bool],
+        n_feat: usize,
+    ) -> Result<Self, Error> {
         let n_act = w.len() / n_feat.max(1);
+        let what = memory::SYNAPSES_OUT;
         let mut out = Self {
-            w: Blocked::from_columns(w, n_act, n_feat),
-            e: Blocked::from_columns(e, n_act, n_feat),
-            mask: vec![false; mask.len()],
+            w: Blocked::from_columns(w, n_act, n_feat, what)?,
+            e: Blocked::from_columns(e, n_act, n_feat, what)?,
+            mask: memory::filled(false, mask.len(), what)?,
             clean: false,
         };
         transpose(mask, n_feat, n_act, &mut out.mask);
-        out
+        Ok(out)
     }
 
     /// Write W' and e' back in SPEC 1.1's feature-major layout.
@@ -154,7 +160,7 @@ mod tests {
     fn eq15_by_hand_and_the_dense_round_trip() {
         // 2 features × 2 actions, feature-major as SPEC 1.1 stores them.
         let (w, e) = ([0.5, 0.5, 0.25, 0.75], [1.0, 1.0, 0.0, 0.0]);
-        let mut out = Output::from_dense(&w, &e, &[true; 4], 2);
+        let mut out = Output::from_dense(&w, &e, &[true; 4], 2).unwrap();
         out.trace(&[0.8, 0.4], 1, 0.5);
         let (mut w2, mut e2) = ([0.0; 4], [0.0; 4]);
         out.to_dense(&mut w2, &mut e2);

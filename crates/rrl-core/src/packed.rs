@@ -17,12 +17,12 @@
 //! (`vpermt2ps`) when there are at most 32 inputs, which is what makes this layout
 //! faster than the dense one at the paper's density (BENCHMARKS.md).
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{load_n, store_n};
 use crate::eligibility::{self, Trace, flush_weight};
 use crate::learn_scratch::{LearnScratch, significant};
+use crate::{Error, memory};
 
 /// Features per block: one AVX-512 register of `f32`.
 pub(crate) const P: usize = 16;
@@ -55,19 +55,28 @@ pub(crate) struct Packed {
 
 impl Packed {
     /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask.
-    pub(crate) fn from_dense(w: &[f32], e: &[f32], mask: &[bool], n_in: usize) -> Self {
+    pub(crate) fn from_dense(
+        w: &[f32],
+        e: &[f32],
+        mask: &[bool],
+        n_in: usize,
+    ) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
         let nb = n_feat.div_ceil(P);
         let mut p = Self {
             slots: Vec::new(),
-            start: vec![0],
-            fan: vec![0; n_feat],
+            start: memory::filled(0, 1, memory::FEATURES)?,
+            fan: memory::filled(0, n_feat, memory::FEATURES)?,
             n_in,
         };
         // Exactly the rows needed (pushing would leave up to half the capacity unused).
         let rows = Self::rows_for(mask, n_in);
-        p.slots.reserve_exact(rows);
+        memory::reserve(&mut p.slots, rows, memory::SYNAPSES_IN)?;
+        memory::reserve(&mut p.start, nb, memory::FEATURES)?;
         let mut lists: [Vec<u32>; P] = Default::default();
+        for list in &mut lists {
+            memory::reserve(list, n_in, "n_inputs")?;
+        }
         for b in 0..nb {
             for (l, list) in lists.iter_mut().enumerate() {
                 list.clear();
@@ -91,7 +100,7 @@ impl Packed {
             p.start.push(p.slots.len());
         }
         debug_assert_eq!(p.slots.len(), rows);
-        p
+        Ok(p)
     }
 
     /// The rows (slots) the packed layout of `mask` (`[n_in, n_feat]`) takes: the

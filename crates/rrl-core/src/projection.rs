@@ -14,13 +14,13 @@
 //! column instead of one per synapse, within 1 ulp of a division; a weight that falls
 //! below 2^-100 is flushed to 0 like the traces (see `eligibility`).
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, L, load, store};
 use crate::eligibility::{self, Trace, flush_weight};
 use crate::learn_scratch::{LearnScratch, finish, significant};
 use crate::rng::NoiseRng;
+use crate::{Error, memory};
 
 /// A random mask of `rows × cols` where each entry is set with probability `p`, and
 /// each *group* (column when `per_column`, else row) left empty gets one entry drawn
@@ -31,8 +31,9 @@ pub(crate) fn random_mask(
     cols: usize,
     p: f32,
     per_column: bool,
-) -> (Vec<bool>, Vec<u32>) {
-    let mut mask = vec![false; rows * cols];
+    what: &'static str,
+) -> Result<(Vec<bool>, Vec<u32>), Error> {
+    let mut mask = memory::filled(false, rows * cols, what)?;
     for m in mask.iter_mut() {
         *m = rng.bernoulli(p);
     }
@@ -45,7 +46,7 @@ pub(crate) fn random_mask(
             g * cols + t
         }
     };
-    let mut fan = vec![0u32; groups];
+    let mut fan = memory::filled(0u32, groups, memory::FEATURES)?;
     for (g, b) in fan.iter_mut().enumerate() {
         *b = (0..len).filter(|&t| mask[at(g, t)]).count() as u32;
         if *b == 0 {
@@ -53,7 +54,7 @@ pub(crate) fn random_mask(
             *b = 1;
         }
     }
-    (mask, fan)
+    Ok((mask, fan))
 }
 
 /// Fan of each column (`per_column`) or row of a mask; used when a state is loaded.
@@ -74,14 +75,13 @@ pub(crate) fn uniform_on_mask(
     fan: &[u32],
     cols: usize,
     per_column: bool,
-) -> Vec<f32> {
-    mask.iter()
-        .enumerate()
-        .map(|(idx, &on)| {
-            let g = if per_column { idx % cols } else { idx / cols };
-            if on { 1.0 / fan[g] as f32 } else { 0.0 }
-        })
-        .collect()
+    what: &'static str,
+) -> Result<Vec<f32>, Error> {
+    let w = mask.iter().enumerate().map(|(idx, &on)| {
+        let g = if per_column { idx % cols } else { idx / cols };
+        if on { 1.0 / fan[g] as f32 } else { 0.0 }
+    });
+    memory::collected(mask.len(), w, what)
 }
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
@@ -253,6 +253,7 @@ mod tests {
     use super::*;
     use crate::eligibility::{TRACE_FLOOR, flush};
     use crate::rng::NoiseRng;
+    use alloc::vec;
 
     /// Eq. 24's pass with the cut-off skipped where it may be (clean e) gives the same
     /// bits as with it applied everywhere, for rates large, small and 0, including
@@ -289,10 +290,10 @@ mod tests {
             let mut out = Vec::new();
             for clean in [false, true] {
                 let (mut w, mut e) = (
-                    Blocked::from_rows(&w_dense, rows, cols),
-                    Blocked::from_rows(&e_dense, rows, cols),
+                    Blocked::from_rows(&w_dense, rows, cols, "w").unwrap(),
+                    Blocked::from_rows(&e_dense, rows, cols, "e").unwrap(),
                 );
-                let mut sc = LearnScratch::new(cols);
+                let mut sc = LearnScratch::new(cols).unwrap();
                 let empty = learn_in(&mut w, &mut e, None, clean, &m, alpha_r, &mut sc);
                 let mut w_back = vec![0.0; rows * cols];
                 w.to_rows(&mut w_back);

@@ -1,9 +1,9 @@
 //! The network's learned and transient state, under SPEC 1.1's names, and the checks
 //! that a state handed in from outside (`set_state`, a checkpoint) is consistent.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::memory::{self, FEATURES, SYNAPSES_IN, SYNAPSES_OUT};
 use crate::{Error, NetworkConfig};
 
 /// How far a column of W (or a row of W') may sum from 1 and still be accepted by
@@ -51,26 +51,37 @@ fn within(key: &'static str, v: &[f32]) -> Result<(), Error> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NetworkState {
     /// W `[n_in, n_feat]`: input → feature weights (eq. 6, 12).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub w_in: Vec<f32>,
     /// `[n_in, n_feat]`: which input → feature synapses exist.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub mask_in: Vec<bool>,
     /// W' `[n_feat, n_act]`: feature → action weights (eq. 7, 13).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub w_out: Vec<f32>,
     /// `[n_feat, n_act]`: which feature → action synapses exist.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub mask_out: Vec<bool>,
     /// e `[n_in, n_feat]`: eligibility of W (eq. 14).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub elig_in: Vec<f32>,
     /// e' `[n_feat, n_act]`: eligibility of W' (eq. 15).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub elig_out: Vec<f32>,
     /// `[n_feat]`: largest net input each unit has seen (A.2).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub max_z: Vec<f32>,
     /// W̄ `[n_feat]`: predictor weights (B.5).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub pred_w: Vec<f32>,
     /// W̿ `[n_feat]`: predictor trace of past states (B.8).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub pred_trace: Vec<f32>,
     /// R̄ `[n_feat]`: accumulated positive participation (eq. 21).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub solid: Vec<f32>,
     /// `[n_feat]`: G of the last step.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "memory::de_vec"))]
     pub g: Vec<f32>,
     /// P of the last step's state under the current W̄.
     pub p: f32,
@@ -82,26 +93,48 @@ pub struct NetworkState {
 
 impl NetworkState {
     /// A fresh state with all traces zero, around the given masks and initial weights.
-    pub(crate) fn fresh(cfg: &NetworkConfig, parts: [Vec<f32>; 2], masks: [Vec<bool>; 2]) -> Self {
+    pub(crate) fn fresh(
+        cfg: &NetworkConfig,
+        parts: [Vec<f32>; 2],
+        masks: [Vec<bool>; 2],
+    ) -> Result<Self, Error> {
         let [w_in, w_out] = parts;
         let [mask_in, mask_out] = masks;
-        let n_feat = cfg.n_features;
-        Self {
+        let zeros = || memory::filled(0.0, cfg.n_features, FEATURES);
+        Ok(Self {
             w_in,
             mask_in,
             w_out,
             mask_out,
-            elig_in: vec![0.0; cfg.n_synapses_in()],
-            elig_out: vec![0.0; cfg.n_synapses_out()],
-            max_z: vec![0.0; n_feat],
-            pred_w: vec![0.0; n_feat],
-            pred_trace: vec![0.0; n_feat],
-            solid: vec![0.0; n_feat],
-            g: vec![0.0; n_feat],
+            elig_in: memory::filled(0.0, cfg.n_synapses_in(), SYNAPSES_IN)?,
+            elig_out: memory::filled(0.0, cfg.n_synapses_out(), SYNAPSES_OUT)?,
+            max_z: zeros()?,
+            pred_w: zeros()?,
+            pred_trace: zeros()?,
+            solid: zeros()?,
+            g: zeros()?,
             p: 0.0,
             has_prev: false,
             action: -1,
-        }
+        })
+    }
+
+    /// A copy, or `TooLarge` when the memory cannot be had (`clone` aborts then).
+    pub fn try_clone(&self) -> Result<Self, Error> {
+        Ok(Self {
+            w_in: memory::copied(&self.w_in, SYNAPSES_IN)?,
+            mask_in: memory::copied(&self.mask_in, SYNAPSES_IN)?,
+            w_out: memory::copied(&self.w_out, SYNAPSES_OUT)?,
+            mask_out: memory::copied(&self.mask_out, SYNAPSES_OUT)?,
+            elig_in: memory::copied(&self.elig_in, SYNAPSES_IN)?,
+            elig_out: memory::copied(&self.elig_out, SYNAPSES_OUT)?,
+            max_z: memory::copied(&self.max_z, FEATURES)?,
+            pred_w: memory::copied(&self.pred_w, FEATURES)?,
+            pred_trace: memory::copied(&self.pred_trace, FEATURES)?,
+            solid: memory::copied(&self.solid, FEATURES)?,
+            g: memory::copied(&self.g, FEATURES)?,
+            ..*self
+        })
     }
 
     /// `reset_traces()`: a new episode. Traces, `g` and `p` become 0 and `has_prev`
@@ -211,8 +244,8 @@ fn check_weights(
         return invalid(key, "non-zero weight off its mask");
     }
     let groups = if per_column { cols } else { rows };
-    let mut sums = vec![0.0f32; groups];
-    let mut fans = vec![0u32; groups];
+    let mut sums = memory::filled(0.0f32, groups, FEATURES)?;
+    let mut fans = memory::filled(0u32, groups, FEATURES)?;
     for r in 0..rows {
         for c in 0..cols {
             let g = if per_column { c } else { r };

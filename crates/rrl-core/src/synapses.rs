@@ -6,7 +6,6 @@
 //! mask). Which one a network uses is chosen once, when it is built, by [`Layout::choose`]
 //! from what BENCHMARKS.md measured; results never depend on the choice.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::blocks::{Blocked, load_n};
@@ -15,6 +14,7 @@ use crate::learn_scratch::{self, LearnScratch};
 use crate::packed::{self, P, Packed};
 use crate::projection;
 use crate::simd::Kernel;
+use crate::{Error, memory};
 
 /// How W and e are stored (`Network::layout`). Results never depend on it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -126,35 +126,45 @@ pub(crate) enum Synapses {
 impl Synapses {
     /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask, in the layout chosen for
     /// `kernel`.
-    pub(crate) fn new(w: &[f32], e: &[f32], mask: &[bool], n_in: usize, kernel: Kernel) -> Self {
+    pub(crate) fn new(
+        w: &[f32],
+        e: &[f32],
+        mask: &[bool],
+        n_in: usize,
+        kernel: Kernel,
+    ) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
         let pairs = n_in * n_feat.div_ceil(crate::blocks::L) * crate::blocks::L;
-        match Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in), pairs) {
-            Layout::Packed => Self::packed(Packed::from_dense(w, e, mask, n_in)),
-            Layout::Dense => Self::dense(w, e, n_in),
-        }
+        let layout = Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in), pairs);
+        Self::new_in(layout, w, e, mask, n_in)
     }
 
     /// The same, in the given layout.
-    #[cfg(test)]
-    pub(crate) fn new_in(layout: Layout, w: &[f32], e: &[f32], mask: &[bool], n_in: usize) -> Self {
+    pub(crate) fn new_in(
+        layout: Layout,
+        w: &[f32],
+        e: &[f32],
+        mask: &[bool],
+        n_in: usize,
+    ) -> Result<Self, Error> {
         match layout {
-            Layout::Packed => Self::packed(Packed::from_dense(w, e, mask, n_in)),
+            Layout::Packed => Self::packed(Packed::from_dense(w, e, mask, n_in)?),
             Layout::Dense => Self::dense(w, e, n_in),
         }
     }
 
-    fn packed(p: Packed) -> Self {
-        let c = vec![0.0; p.n_in()];
-        Synapses::Packed { p, c }
+    fn packed(p: Packed) -> Result<Self, Error> {
+        let c = memory::filled(0.0, p.n_in(), "n_inputs")?;
+        Ok(Synapses::Packed { p, c })
     }
 
-    fn dense(w: &[f32], e: &[f32], n_in: usize) -> Self {
+    fn dense(w: &[f32], e: &[f32], n_in: usize) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
-        Synapses::Dense {
-            w: Blocked::from_rows(w, n_in, n_feat),
-            e: Blocked::from_rows(e, n_in, n_feat),
-        }
+        let what = memory::SYNAPSES_IN;
+        Ok(Synapses::Dense {
+            w: Blocked::from_rows(w, n_in, n_feat, what)?,
+            e: Blocked::from_rows(e, n_in, n_feat, what)?,
+        })
     }
 
     pub(crate) fn layout(&self) -> Layout {
@@ -278,8 +288,8 @@ mod tests {
         let e: Vec<f32> = (0..mask.len())
             .map(|i| on(i, flush(rng.symmetric(1.0) * [1.0, 1e-29][rng.index(2)])))
             .collect();
-        let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in);
-        let mut sc = LearnScratch::new(n_feat);
+        let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in).unwrap();
+        let mut sc = LearnScratch::new(n_feat).unwrap();
         let m: Vec<f32> = (0..n_feat)
             .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
             .collect();

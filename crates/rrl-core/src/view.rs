@@ -69,8 +69,12 @@ impl StateView {
     }
 
     /// The state, after `refresh` has brought its dense copies up to date if they
-    /// were stale. `refresh` must not panic and must write only those copies.
-    pub(crate) fn get(&self, refresh: impl FnOnce(&mut NetworkState)) -> &NetworkState {
+    /// were stale. `refresh` must write only those copies; if it fails (it could not
+    /// allocate them) they stay stale, and the next call refreshes them again.
+    pub(crate) fn try_get<E>(
+        &self,
+        refresh: impl FnOnce(&mut NetworkState) -> Result<(), E>,
+    ) -> Result<&NetworkState, E> {
         loop {
             match self.flag.load(Ordering::Acquire) {
                 FRESH => break,
@@ -85,8 +89,12 @@ impl StateView {
                         let guard = Unbusy(&self.flag);
                         // SAFETY: this caller moved the flag STALE → BUSY, so it is the
                         // only one writing, and no `&NetworkState` exists (see `Sync`).
-                        refresh(unsafe { &mut *self.state.get() });
+                        let done = refresh(unsafe { &mut *self.state.get() });
                         core::mem::forget(guard);
+                        if let Err(e) = done {
+                            self.flag.store(STALE, Ordering::Release);
+                            return Err(e);
+                        }
                         self.flag.store(FRESH, Ordering::Release);
                         break;
                     }
@@ -96,7 +104,7 @@ impl StateView {
         }
         // SAFETY: the flag is FRESH (acquired above, after the refresh's release), and
         // nothing writes the state until `&mut self` ends every shared borrow.
-        unsafe { &*self.state.get() }
+        Ok(unsafe { &*self.state.get() })
     }
 }
 

@@ -28,6 +28,7 @@ fn save_load_continue_equals_the_uninterrupted_run() {
     let mut a = Network::new(NetworkConfig::paper(), 21).unwrap();
     advance(&mut a, 0, 150);
     let bytes = checkpoint::encode(&a);
+    assert_eq!(checkpoint::try_encode(&a).unwrap(), bytes);
     let mut b = checkpoint::decode(&bytes).unwrap();
     assert_eq!(advance(&mut a, 150, 400), advance(&mut b, 150, 400));
     assert_eq!(a.state(), b.state());
@@ -122,6 +123,123 @@ fn atomic_write_replaces_the_file_and_a_failed_write_leaves_it() {
         .filter_map(Result::ok)
         .collect();
     assert_eq!(leftovers.len(), 1, "a temporary file was left behind");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A fresh folder under the system's temporary one, named for the test.
+#[cfg(feature = "std")]
+fn scratch_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rrl-ckpt-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[cfg(all(feature = "std", unix))]
+fn mkfifo(path: &std::path::Path) {
+    let ok = std::process::Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .unwrap();
+    assert!(ok.success());
+}
+
+#[cfg(all(feature = "std", unix))]
+#[test]
+fn loading_reads_only_regular_files_and_only_the_bytes_the_header_promises() {
+    use checkpoint::LoadError;
+    let dir = scratch_dir("load");
+    // A device and a pipe without a writer: refused before anything is read (reading
+    // /dev/zero whole ran out of memory; opening the pipe blocked forever).
+    let fifo = dir.join("pipe.rrl");
+    mkfifo(&fifo);
+    for path in [std::path::Path::new("/dev/zero"), &fifo, &dir] {
+        match checkpoint::load(path) {
+            Err(LoadError::Io(e)) => assert!(e.to_string().contains("not a regular file")),
+            other => panic!("{}: {:?}", path.display(), other.map(|_| ())),
+        }
+    }
+    // 64 GiB (sparse) behind a bad magic, or behind a header whose length the file
+    // does not hold: refused from the header alone.
+    let big = dir.join("big.rrl");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(64 << 30).unwrap();
+    let bad = |path: &std::path::Path| match checkpoint::load(path) {
+        Err(LoadError::Invalid(Error::Checkpoint { problem })) => problem,
+        other => panic!("{:?}", other.map(|_| ())),
+    };
+    assert!(bad(&big).contains("bad magic"));
+    let net = Network::new(NetworkConfig::with_sizes(3, 8, 2), 0).unwrap();
+    let mut bytes = checkpoint::encode(&net);
+    bytes[12..20].copy_from_slice(&(1u64 << 40).to_le_bytes());
+    std::fs::write(&big, &bytes).unwrap();
+    assert!(bad(&big).contains("truncated payload"));
+    bytes[12..20].copy_from_slice(&2u64.to_le_bytes());
+    std::fs::write(&big, &bytes).unwrap();
+    assert!(bad(&big).contains("trailing bytes"));
+    let good = dir.join("good.rrl");
+    checkpoint::write_atomic(&good, &checkpoint::encode(&net)).unwrap();
+    assert_eq!(checkpoint::load(&good).unwrap().state(), net.state());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(all(feature = "std", unix))]
+#[test]
+fn saving_through_a_symlink_replaces_its_target_and_a_pipe_is_refused() {
+    let dir = scratch_dir("links");
+    let net = Network::new(NetworkConfig::with_sizes(3, 8, 2), 0).unwrap();
+    let bytes = checkpoint::encode(&net);
+    std::fs::create_dir(dir.join("real")).unwrap();
+    let target = dir.join("real").join("net.rrl");
+    std::fs::write(&target, b"old").unwrap();
+    let link = dir.join("net.rrl");
+    std::os::unix::fs::symlink("real/net.rrl", &link).unwrap();
+    checkpoint::write_atomic(&link, &bytes).unwrap();
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read(&target).unwrap(), bytes);
+    // A dangling link: the file it names is created.
+    let dangling = dir.join("later.rrl");
+    std::os::unix::fs::symlink("real/later.rrl", &dangling).unwrap();
+    checkpoint::write_atomic(&dangling, &bytes).unwrap();
+    assert_eq!(
+        std::fs::read(dir.join("real").join("later.rrl")).unwrap(),
+        bytes
+    );
+    // A pipe or a folder at the path is left as it is.
+    let fifo = dir.join("pipe.rrl");
+    mkfifo(&fifo);
+    assert!(checkpoint::write_atomic(&fifo, &bytes).is_err());
+    assert!(checkpoint::write_atomic(&dir.join("real"), &bytes).is_err());
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(all(feature = "std", target_os = "linux"))]
+#[test]
+fn a_save_removes_the_temporary_files_of_saves_that_were_killed() {
+    let dir = scratch_dir("stale");
+    // A process id above Linux's maximum (2^22) never runs; 1 always does.
+    let dead = dir.join(".net.rrl.tmp-99999999-0");
+    let live = dir.join(".net.rrl.tmp-1-0");
+    let other = dir.join(".other.rrl.tmp-99999999-0");
+    for p in [&dead, &live, &other] {
+        std::fs::write(p, b"partial").unwrap();
+    }
+    let net = Network::new(NetworkConfig::with_sizes(3, 8, 2), 0).unwrap();
+    checkpoint::write_atomic(&dir.join("net.rrl"), &checkpoint::encode(&net)).unwrap();
+    assert!(!dead.exists(), "a dead save's temporary file was kept");
+    assert!(live.exists() && other.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

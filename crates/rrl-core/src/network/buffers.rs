@@ -1,11 +1,11 @@
 //! What a step leaves behind for the caller ([`StepReport`]) and the buffers it works
 //! in ([`Scratch`]): allocated once with the network, never part of the state.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::lwta::{self, WindowScratch};
-use crate::{NetworkConfig, NetworkState, learn_scratch, projection, solidification};
+use crate::memory::{FEATURES, filled};
+use crate::{Error, NetworkConfig, NetworkState, learn_scratch, projection, solidification};
 
 /// What one step computed: the action and every intermediate a user may log.
 /// The slices borrow the network's buffers, so a step allocates nothing.
@@ -63,28 +63,30 @@ pub(super) struct Scratch {
 }
 
 impl Scratch {
-    pub(super) fn new(cfg: &NetworkConfig) -> Self {
+    /// Every buffer at its size, or `TooLarge` when the memory cannot be had.
+    pub(super) fn new(cfg: &NetworkConfig) -> Result<Self, Error> {
         let n = cfg.n_features;
-        Self {
-            z: vec![0.0; n],
-            f: vec![0.0; n],
-            winners: vec![false; n],
-            g_new: vec![0.0; n],
-            votes: vec![0.0; cfg.n_actions],
-            tmp: vec![0.0; n],
-            bits: vec![0; n],
-            learn_in: learn_scratch::LearnScratch::new(n),
-            learn_out: learn_scratch::LearnScratch::new(n),
-            window: WindowScratch::new(n, cfg.neighborhood.max(cfg.local_neighborhood)),
-            modulation: vec![1.0; n],
-            pred_w_new: vec![0.0; n],
-            active: vec![0; n],
+        let r_max = cfg.neighborhood.max(cfg.local_neighborhood);
+        Ok(Self {
+            z: filled(0.0, n, FEATURES)?,
+            f: filled(0.0, n, FEATURES)?,
+            winners: filled(false, n, FEATURES)?,
+            g_new: filled(0.0, n, FEATURES)?,
+            votes: filled(0.0, cfg.n_actions, "n_actions")?,
+            tmp: filled(0.0, n, FEATURES)?,
+            bits: filled(0, n, FEATURES)?,
+            learn_in: learn_scratch::LearnScratch::new(n)?,
+            learn_out: learn_scratch::LearnScratch::new(n)?,
+            window: WindowScratch::new(n, r_max)?,
+            modulation: filled(1.0, n, FEATURES)?,
+            pred_w_new: filled(0.0, n, FEATURES)?,
+            active: filled(0, n, FEATURES)?,
             n_active: 0,
-            active_prev: vec![0; n],
+            active_prev: filled(0, n, FEATURES)?,
             n_active_prev: 0,
-            fan_in: vec![0; n],
-            fan_out: vec![0; n],
-        }
+            fan_in: filled(0, n, FEATURES)?,
+            fan_out: filled(0, n, FEATURES)?,
+        })
     }
 
     /// Recompute what derives from the state: fans and M.

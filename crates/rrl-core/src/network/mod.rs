@@ -9,6 +9,7 @@ pub use buffers::StepReport;
 use step::StepBody;
 
 use crate::deferred::Deferred;
+use crate::memory::{self, SYNAPSES_IN, SYNAPSES_OUT};
 use crate::output::Output;
 use crate::projection;
 use crate::rng::NoiseRng;
@@ -46,17 +47,22 @@ pub struct Network {
 
 impl Network {
     /// A new network: random masks (SPEC 1.1) and uniform weights on them (eq. 6-7).
+    ///
+    /// Every buffer is reserved fallibly: sizes that validate but need more memory than
+    /// can be had give [`Error::TooLarge`] naming the size, not an abort.
     pub fn new(config: NetworkConfig, seed: u64) -> Result<Self, Error> {
         config.validate()?;
+        probe_for(&config)?;
         let mut rng = NoiseRng::seed_from_u64(seed);
         let (n_in, n_feat, n_act) = (config.n_inputs, config.n_features, config.n_actions);
-        let (mask_in, fan_in) = projection::random_mask(&mut rng, n_in, n_feat, config.p_in, true);
+        let (mask_in, fan_in) =
+            projection::random_mask(&mut rng, n_in, n_feat, config.p_in, true, SYNAPSES_IN)?;
         let (mask_out, fan_out) =
-            projection::random_mask(&mut rng, n_feat, n_act, config.p_out, false);
-        let w_in = projection::uniform_on_mask(&mask_in, &fan_in, n_feat, true);
-        let w_out = projection::uniform_on_mask(&mask_out, &fan_out, n_act, false);
-        let state = NetworkState::fresh(&config, [w_in, w_out], [mask_in, mask_out]);
-        Ok(Self::assemble(config, state, rng))
+            projection::random_mask(&mut rng, n_feat, n_act, config.p_out, false, SYNAPSES_OUT)?;
+        let w_in = projection::uniform_on_mask(&mask_in, &fan_in, n_feat, true, SYNAPSES_IN)?;
+        let w_out = projection::uniform_on_mask(&mask_out, &fan_out, n_act, false, SYNAPSES_OUT)?;
+        let state = NetworkState::fresh(&config, [w_in, w_out], [mask_in, mask_out])?;
+        Self::assemble(config, state, rng, Kernel::detect())
     }
 
     /// A network around a given state (checked first) and generator.
@@ -67,22 +73,27 @@ impl Network {
     ) -> Result<Self, Error> {
         config.validate()?;
         state.validate(&config)?;
-        Ok(Self::assemble(config, state, rng))
+        Self::assemble(config, state, rng, Kernel::detect())
     }
 
-    fn assemble(config: NetworkConfig, state: NetworkState, rng: NoiseRng) -> Self {
-        let mut scratch = Scratch::new(&config);
+    fn assemble(
+        config: NetworkConfig,
+        state: NetworkState,
+        rng: NoiseRng,
+        kernel: Kernel,
+    ) -> Result<Self, Error> {
+        let mut scratch = Scratch::new(&config)?;
         scratch.derive(&config, &state);
         let output = Output::from_dense(
             &state.w_out,
             &state.elig_out,
             &state.mask_out,
             config.n_features,
-        );
-        let (n_in, kernel) = (config.n_inputs, Kernel::detect());
-        Self {
-            synapses: Synapses::new(&state.w_in, &state.elig_in, &state.mask_in, n_in, kernel),
-            deferred: Deferred::new(n_in),
+        )?;
+        let n_in = config.n_inputs;
+        Ok(Self {
+            synapses: Synapses::new(&state.w_in, &state.elig_in, &state.mask_in, n_in, kernel)?,
+            deferred: Deferred::new(n_in)?,
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
@@ -96,7 +107,7 @@ impl Network {
             reported: false,
             scratch,
             kernel,
-        }
+        })
     }
 
     /// The same network, stepping with kernel `k` (tests compare the kernels).
@@ -111,8 +122,8 @@ impl Network {
     pub(crate) fn with_layout(mut self, layout: Layout) -> Self {
         let s = self.state().clone();
         let n_in = self.config.n_inputs;
-        self.synapses = Synapses::new_in(layout, &s.w_in, &s.elig_in, &s.mask_in, n_in);
-        self.deferred = Deferred::new(n_in);
+        self.synapses = Synapses::new_in(layout, &s.w_in, &s.elig_in, &s.mask_in, n_in).unwrap();
+        self.deferred = Deferred::new(n_in).unwrap();
         self
     }
 
@@ -121,41 +132,83 @@ impl Network {
         &self.config
     }
 
-    /// The state, under SPEC 1.1's names.
+    /// The state, under SPEC 1.1's names. The first read after a step writes SPEC 1.1's
+    /// dense W, e, W', e' back from the step's layouts (allocating them on the first
+    /// read of all); [`Network::try_state`] returns `TooLarge` where this would abort
+    /// because that memory cannot be had.
     pub fn state(&self) -> &NetworkState {
-        let (output, synapses) = (&self.output, &self.synapses);
         let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
-        let (d, inv, kappa) = (&self.deferred, self.scratch.learn_in.inverse(), self.kappa);
-        self.view.get(|s| {
+        let refreshed = self.view.try_get(|s| {
             s.w_in.resize(syn_in, 0.0);
             s.elig_in.resize(syn_in, 0.0);
             s.w_out.resize(syn_out, 0.0);
             s.elig_out.resize(syn_out, 0.0);
-            let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, kappa));
-            synapses.write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
-            output.to_dense(&mut s.w_out, &mut s.elig_out);
+            self.write_back(s);
+            Ok::<(), core::convert::Infallible>(())
+        });
+        match refreshed {
+            Ok(s) => s,
+        }
+    }
+
+    /// [`Network::state`], or `TooLarge` when SPEC 1.1's dense arrays cannot be
+    /// allocated (the network is unchanged then, and a later read tries again).
+    pub fn try_state(&self) -> Result<&NetworkState, Error> {
+        let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
+        self.view.try_get(|s| {
+            for (v, n, what) in [
+                (&mut s.w_in, syn_in, SYNAPSES_IN),
+                (&mut s.elig_in, syn_in, SYNAPSES_IN),
+                (&mut s.w_out, syn_out, SYNAPSES_OUT),
+                (&mut s.elig_out, syn_out, SYNAPSES_OUT),
+            ] {
+                memory::reserve(v, n.saturating_sub(v.len()), what)?;
+                v.resize(n, 0.0);
+            }
+            self.write_back(s);
+            Ok(())
         })
+    }
+
+    /// Writes the step's W, e (with what the last step deferred), W' and e' into the
+    /// dense arrays of `s`, which have their SPEC 1.1 sizes.
+    fn write_back(&self, s: &mut NetworkState) {
+        let (d, inv) = (&self.deferred, self.scratch.learn_in.inverse());
+        let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, self.kappa));
+        self.synapses
+            .write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
+        self.output.to_dense(&mut s.w_out, &mut s.elig_out);
+    }
+
+    /// An independent copy that continues exactly as this network would (as `clone`),
+    /// or `TooLarge` when the memory cannot be had, where `clone` aborts.
+    pub fn try_clone(&self) -> Result<Self, Error> {
+        let state = self.try_state()?.try_clone()?;
+        let mut net = Self::assemble(self.config, state, self.rng.clone(), self.kernel)?;
+        (net.r_internal, net.prediction) = (self.r_internal, self.prediction);
+        (net.learned, net.last_action) = (self.learned, self.last_action);
+        net.reported = self.reported;
+        let (to, from) = (&mut net.scratch, &self.scratch);
+        to.z.copy_from_slice(&from.z);
+        to.f.copy_from_slice(&from.f);
+        to.winners.copy_from_slice(&from.winners);
+        to.g_new.copy_from_slice(&from.g_new);
+        to.votes.copy_from_slice(&from.votes);
+        Ok(net)
     }
 
     /// Replace the state after checking its shapes and invariants; on error nothing changes.
     pub fn set_state(&mut self, state: NetworkState) -> Result<(), Error> {
         state.validate(&self.config)?;
+        let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
+        let (w, e, mask) = (&state.w_out, &state.elig_out, &state.mask_out);
+        let output = Output::from_dense(w, e, mask, n_feat)?;
+        let (w, e, mask) = (&state.w_in, &state.elig_in, &state.mask_in);
+        let synapses = Synapses::new(w, e, mask, n_in, self.kernel)?;
+        let deferred = Deferred::new(n_in)?;
+        // Nothing below can fail.
         self.scratch.derive(&self.config, &state);
-        self.output = Output::from_dense(
-            &state.w_out,
-            &state.elig_out,
-            &state.mask_out,
-            self.config.n_features,
-        );
-        let n_in = self.config.n_inputs;
-        self.synapses = Synapses::new(
-            &state.w_in,
-            &state.elig_in,
-            &state.mask_in,
-            n_in,
-            self.kernel,
-        );
-        self.deferred = Deferred::new(n_in);
+        (self.output, self.synapses, self.deferred) = (output, synapses, deferred);
         self.view = StateView::stale(without_step_copies(state));
         self.reported = false; // the last report described the old state
         Ok(())
@@ -260,6 +313,29 @@ impl Network {
             None => Ok(()),
         }
     }
+}
+
+/// Fails fast when what `Network::new` allocates at its peak cannot be had at all, so
+/// that a size too large for memory is refused before the masks are drawn (2^28
+/// draws take seconds). An upper bound of the buffers' bytes: per input synapse the
+/// mask, W, e and the step's padded W and e (17 B); per output synapse the same (18
+/// B); per feature the traces, fans and step buffers (at most 160 B).
+fn probe_for(c: &NetworkConfig) -> Result<(), Error> {
+    let padded = c.n_features.div_ceil(64).saturating_mul(64);
+    let (syn_in, syn_out) = (
+        c.n_inputs.saturating_mul(padded),
+        c.n_actions.saturating_mul(padded),
+    );
+    let bytes = syn_in
+        .saturating_mul(17)
+        .saturating_add(syn_out.saturating_mul(18))
+        .saturating_add(padded.saturating_mul(160));
+    let what = if syn_in >= syn_out {
+        SYNAPSES_IN
+    } else {
+        SYNAPSES_OUT
+    };
+    memory::probe(bytes, what)
 }
 
 /// `state` without the dense W, e, W' and e' (the step keeps its own copies, and

@@ -92,7 +92,8 @@ impl Network {
             // that the next step's eq. 20 could not take (`MAX_PREDICTION`).
             predictor::learn_into(&st.pred_w, &st.pred_trace, c.mu, r, &mut sc.pred_w_new);
             p_after = predictor::predict(&sc.g_new, &sc.pred_w_new, act);
-            if !(p_after.abs() <= MAX_PREDICTION) || !all_finite(&sc.pred_w_new) {
+            let kept_ok = p_after.is_finite() && p_after.abs() <= MAX_PREDICTION;
+            if !kept_ok || !all_finite(&sc.pred_w_new) {
                 return Err(Error::NumericalOverflow {
                     quantity: "prediction",
                 });

@@ -23,13 +23,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Network, NetworkConfig, NetworkState, NoiseRng};
 
+#[cfg(feature = "std")]
+mod file;
+#[cfg(feature = "std")]
+pub use file::{LoadError, load, write_atomic};
+
 /// The first eight bytes of every checkpoint.
 pub const MAGIC: [u8; 8] = *b"RRLCKPT\0";
 /// The format version this build writes and reads.
 pub const FORMAT_VERSION: u16 = 1;
-const HEADER: usize = 8 + 2 + 2 + 8 + 4;
+pub(crate) const HEADER: usize = 8 + 2 + 2 + 8 + 4;
 
-#[derive(Serialize, Deserialize)]
+#[derive(Deserialize)]
 struct Payload {
     config: NetworkConfig,
     state: NetworkState,
@@ -37,29 +42,66 @@ struct Payload {
     rng_spare: Option<u32>,
 }
 
+/// What [`Payload`] decodes, by reference (the same bytes: serde writes a reference as
+/// the value), so that encoding copies no state.
+#[derive(Serialize)]
+struct PayloadRef<'a> {
+    config: &'a NetworkConfig,
+    state: &'a NetworkState,
+    rng: [u8; 32],
+    rng_spare: Option<u32>,
+}
+
+/// What a checkpoint that cannot be held in memory is called in `TooLarge`.
+pub(crate) const WHAT: &str = "checkpoint";
+
 /// Encode a network as checkpoint bytes.
 pub fn encode(net: &Network) -> Vec<u8> {
+    write_into(net, net.state(), Vec::new())
+}
+
+/// [`encode`], or `TooLarge` when the memory cannot be had (where `encode` aborts).
+pub fn try_encode(net: &Network) -> Result<Vec<u8>, Error> {
+    let state = net.try_state()?;
+    let len = postcard::experimental::serialized_size(&payload(net, state))
+        .map_err(|_| Error::TooLarge { what: WHAT })?;
+    let mut out = Vec::new();
+    crate::memory::reserve(&mut out, HEADER.saturating_add(len), WHAT)?;
+    Ok(write_into(net, state, out))
+}
+
+fn payload<'a>(net: &'a Network, state: &'a NetworkState) -> PayloadRef<'a> {
     let (rng, rng_spare) = net.rng().to_state();
-    let payload = Payload {
-        config: *net.config(),
-        state: net.state().clone(),
+    PayloadRef {
+        config: net.config(),
+        state,
         rng,
         rng_spare,
-    };
-    // Serialising plain data into a Vec cannot fail.
-    let body = postcard::to_allocvec(&payload).unwrap_or_default();
-    let mut out = Vec::with_capacity(HEADER + body.len());
+    }
+}
+
+/// The header and payload appended to `out` (empty); with its capacity reserved
+/// beforehand, nothing more is allocated.
+fn write_into(net: &Network, state: &NetworkState, mut out: Vec<u8>) -> Vec<u8> {
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&0u16.to_le_bytes());
-    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-    out.extend_from_slice(&crc32(&body).to_le_bytes());
-    out.extend_from_slice(&body);
+    out.extend_from_slice(&[0; 12]); // payload length and CRC, written below
+    // Serialising plain data into a Vec cannot fail.
+    let mut out = postcard::to_extend(&payload(net, state), out).unwrap_or_default();
+    if out.len() < HEADER {
+        return out;
+    }
+    let body = &out[HEADER..];
+    let (len, crc) = ((body.len() as u64).to_le_bytes(), crc32(body).to_le_bytes());
+    out[12..20].copy_from_slice(&len);
+    out[20..24].copy_from_slice(&crc);
     out
 }
 
-/// Decode checkpoint bytes into a network, checking everything on the way.
-pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
+/// The header's payload length and CRC, after its magic, version and reserved bytes
+/// are checked (in that order); `bytes` may be longer than the header.
+pub(crate) fn check_header(bytes: &[u8]) -> Result<(u64, u32), Error> {
     let bad = |problem| Err(Error::Checkpoint { problem });
     if bytes.len() < MAGIC.len() || bytes[..MAGIC.len()] != MAGIC {
         return bad("not an rrl checkpoint (bad magic number)");
@@ -76,21 +118,47 @@ pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
     }
     let mut len = [0u8; 8];
     len.copy_from_slice(&bytes[12..20]);
-    let len = u64::from_le_bytes(len);
     let mut crc = [0u8; 4];
     crc.copy_from_slice(&bytes[20..24]);
-    let body = &bytes[HEADER..];
-    if (body.len() as u64) < len {
+    Ok((u64::from_le_bytes(len), u32::from_le_bytes(crc)))
+}
+
+/// The payload's length against what follows the header.
+pub(crate) fn check_length(len: u64, body: u64) -> Result<(), Error> {
+    let bad = |problem| Err(Error::Checkpoint { problem });
+    if body < len {
         return bad("truncated payload");
     }
-    if (body.len() as u64) > len {
+    if body > len {
         return bad("trailing bytes after the payload");
     }
-    if crc32(body) != u32::from_le_bytes(crc) {
-        return bad("checksum mismatch (the file is corrupted)");
+    Ok(())
+}
+
+/// Decode checkpoint bytes into a network, checking everything on the way.
+pub fn decode(bytes: &[u8]) -> Result<Network, Error> {
+    let (len, crc) = check_header(bytes)?;
+    let body = &bytes[HEADER..];
+    check_length(len, body.len() as u64)?;
+    decode_body(body, crc)
+}
+
+/// The payload after its length was checked: CRC, postcard, then the network's checks.
+pub(crate) fn decode_body(body: &[u8], crc: u32) -> Result<Network, Error> {
+    if crc32(body) != crc {
+        return Err(Error::Checkpoint {
+            problem: "checksum mismatch (the file is corrupted)",
+        });
     }
-    let Ok(p) = postcard::from_bytes::<Payload>(body) else {
-        return bad("payload does not decode");
+    let p = match postcard::from_bytes::<Payload>(body) {
+        Ok(p) => p,
+        // Only the state's fallible arrays raise serde's custom error (`memory::de_vec`).
+        Err(postcard::Error::SerdeDeCustom) => return Err(Error::TooLarge { what: WHAT }),
+        Err(_) => {
+            return Err(Error::Checkpoint {
+                problem: "payload does not decode",
+            });
+        }
     };
     Network::from_parts(p.config, p.state, NoiseRng::from_state(p.rng, p.rng_spare))
 }
@@ -122,29 +190,6 @@ pub fn crc32(data: &[u8]) -> u32 {
         }
     }
     !crc
-}
-
-/// Write `bytes` to `path` atomically: a temporary file beside it is written,
-/// flushed to disk and renamed over `path`, so a crash mid-save leaves the previous
-/// file intact.
-#[cfg(feature = "std")]
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 #[cfg(test)]
