@@ -81,6 +81,9 @@ impl Coding {
             &reading.sonar,
             out,
         )
-        .map_err(|e| SimError::config("reading.sonar", e.to_string()))
+        .map_err(|e| match e {
+            rrl_core::Error::InvalidReading { sonar } => SimError::InvalidReading { sonar },
+            e => SimError::config("coding", e.to_string()),
+        })
     }
 }

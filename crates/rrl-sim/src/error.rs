@@ -65,6 +65,22 @@ pub enum SimError {
     /// Reading an arena file failed.
     #[error("io: {0}")]
     Io(#[from] std::io::Error),
+    /// A teacher's rules are not valid TOML or do not match the format (the message
+    /// carries toml's line and column).
+    #[error("teacher rules: {0}")]
+    TeacherSyntax(toml::de::Error),
+    /// A sensor reading handed to the coding is NaN, infinite or negative.
+    #[error("sonar {sonar} reading is NaN, infinite or negative (faulty sensor)")]
+    InvalidReading {
+        /// The sonar: 0 left, 1 forward, 2 right, 3 up, 4 rear.
+        sonar: usize,
+    },
+    /// More worlds (or other buffers) than memory can hold.
+    #[error("`{what}` is too large to allocate")]
+    TooLarge {
+        /// What is too large.
+        what: &'static str,
+    },
 }
 
 impl SimError {

@@ -139,8 +139,16 @@ impl Teacher {
     /// Checks action indices, sonar indices and values.
     pub fn validate(&self) -> Result<(), SimError> {
         for (i, rule) in self.rules.iter().enumerate() {
-            if !rule.r.is_finite() {
-                return Err(SimError::config(format!("rules[{i}].r"), "must be finite"));
+            // The network refuses rewards beyond MAX_REWARD, so a rule giving one would
+            // stop a run at its first match; it is refused here, where it can be named.
+            if !(rule.r.is_finite() && rule.r.abs() <= rrl_core::MAX_REWARD) {
+                return Err(SimError::config(
+                    format!("rules[{i}].r"),
+                    format!(
+                        "must be finite and at most 1e6 in magnitude, got {}",
+                        rule.r
+                    ),
+                ));
             }
             match &rule.when {
                 Condition::Actions(set) if set.iter().any(|a| *a >= N_ACTIONS) => {
@@ -163,7 +171,7 @@ impl Teacher {
 
     /// Parses and validates a teacher from TOML.
     pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
-        let t: Teacher = toml::from_str(text)?;
+        let t: Teacher = toml::from_str(text).map_err(SimError::TeacherSyntax)?;
         t.validate()?;
         Ok(t)
     }

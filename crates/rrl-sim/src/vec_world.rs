@@ -25,14 +25,22 @@ fn check_len(name: &'static str, expected: usize, got: usize) -> Result<(), SimE
 }
 
 impl VecWorld {
-    /// `n` worlds (n >= 1), world `i` seeded with `seed.wrapping_add(i)`.
+    /// `n` worlds (n >= 1), world `i` seeded with `seed.wrapping_add(i)`. They share
+    /// one scene, so each costs its pose, reading and generator only; when even those
+    /// cannot be had, `TooLarge` (never an abort).
     pub fn new(arena: &Arena, config: CarConfig, n: usize, seed: u64) -> Result<Self, SimError> {
         if n == 0 {
             return Err(SimError::config("n", "need at least one world"));
         }
-        let worlds = (0..n as u64)
-            .map(|i| World::new(arena, config.clone(), seed.wrapping_add(i)))
-            .collect::<Result<_, _>>()?;
+        let first = World::new(arena, config, seed)?;
+        let mut worlds = Vec::new();
+        worlds
+            .try_reserve_exact(n)
+            .map_err(|_| SimError::TooLarge { what: "num_worlds" })?;
+        for i in 1..n as u64 {
+            worlds.push(first.with_seed(seed.wrapping_add(i)));
+        }
+        worlds.insert(0, first); // within the capacity reserved: no allocation
         Ok(Self { worlds })
     }
 
@@ -85,7 +93,8 @@ impl VecWorld {
 
     /// As [`VecWorld::step`], but only the worlds with `active[i]` move (for a
     /// vector env's autoreset); the others' actions are ignored and their outcomes
-    /// left as they are. The active worlds' actions are checked first.
+    /// left as they are. The active worlds' actions are checked first: on error no
+    /// world has moved.
     pub fn step_active(
         &mut self,
         actions: &[usize],

@@ -3,6 +3,7 @@
 
 use rapier2d::parry::math::{Pose, Vector};
 use rapier2d::parry::shape::Cuboid;
+use std::sync::Arc;
 
 use crate::arena::{Arena, Start};
 use crate::car::Kinematics;
@@ -71,16 +72,32 @@ const REGION_TRIES: usize = 1000;
 /// same trajectory bit for bit.
 #[derive(Clone, Debug)]
 pub struct World {
+    /// What never changes after construction, shared by copies of the world and by the
+    /// worlds of a [`crate::VecWorld`] (which then hold one scene, not one each).
+    fixed: Arc<Fixed>,
+    pose: Pose2,
+    reading: Reading,
+    rng: SimRng,
+}
+
+/// The arena, the car and its sensors: read-only once a world is built.
+#[derive(Debug)]
+struct Fixed {
     arena: Arena,
     config: CarConfig,
     scene: Scene,
     car: Cuboid,
     sonars: SonarArray,
-    pose: Pose2,
-    reading: Reading,
-    rng: SimRng,
     /// A clear pose for each start (for regions: the first clear one found).
     fallback: Vec<Pose2>,
+}
+
+impl Fixed {
+    /// True when the car at `pose` keeps `2 * skin` from every floor obstacle.
+    fn is_clear(&self, pose: Pose2) -> bool {
+        let margin = TOUCH_SKINS * self.config.skin;
+        pose.is_finite() && self.scene.clearance(&self.car, &pose.to_iso(), margin) >= margin
+    }
 }
 
 impl World {
@@ -89,24 +106,21 @@ impl World {
     pub fn new(arena: &Arena, config: CarConfig, seed: u64) -> Result<Self, SimError> {
         config.validate()?;
         let [hx, hy] = config.half_extents();
-        let mut world = World {
+        let mut fixed = Fixed {
             arena: arena.clone(),
             scene: Scene::new(arena),
             car: Cuboid::new(Vector::new(hx, hy)),
             sonars: SonarArray::new(&config),
             config,
-            pose: Pose2::default(),
-            reading: Reading::default(),
-            rng: seeded(seed),
             fallback: Vec::new(),
         };
         let mut probe = seeded(0x5eed);
         for (i, start) in arena.starts.iter().enumerate() {
             let pose = match *start {
-                Start::Pose(p) => world.is_clear(p).then_some(p),
+                Start::Pose(p) => fixed.is_clear(p).then_some(p),
                 Start::Region { .. } => (0..REGION_TRIES)
                     .map(|_| Self::draw(start, &mut probe))
-                    .find(|p| world.is_clear(*p)),
+                    .find(|p| fixed.is_clear(*p)),
             };
             let Some(pose) = pose else {
                 let n_poses = arena
@@ -120,10 +134,27 @@ impl World {
                 };
                 return Err(SimError::arena(label, "the car does not fit at this start"));
             };
-            world.fallback.push(pose);
+            fixed.fallback.push(pose);
         }
+        Ok(Self::on(Arc::new(fixed), seed))
+    }
+
+    /// A world on the same arena and config, seeded with `seed`: exactly
+    /// `World::new(self.arena(), self.config().clone(), seed)`, sharing this one's
+    /// scene, and allocating nothing.
+    pub fn with_seed(&self, seed: u64) -> Self {
+        Self::on(Arc::clone(&self.fixed), seed)
+    }
+
+    fn on(fixed: Arc<Fixed>, seed: u64) -> Self {
+        let mut world = World {
+            fixed,
+            pose: Pose2::default(),
+            reading: Reading::default(),
+            rng: seeded(seed),
+        };
         world.reset(None);
-        Ok(world)
+        world
     }
 
     fn draw(start: &Start, rng: &mut SimRng) -> Pose2 {
@@ -142,25 +173,20 @@ impl World {
         }
     }
 
-    /// True when the car at `pose` keeps `2 * skin` from every floor obstacle.
-    fn is_clear(&self, pose: Pose2) -> bool {
-        let margin = TOUCH_SKINS * self.config.skin;
-        pose.is_finite() && self.scene.clearance(&self.car, &pose.to_iso(), margin) >= margin
-    }
-
     /// Puts the car at a start drawn with the world's generator (re-seeded first
     /// when `seed` is given) and returns the reading there (bumpers clear).
     pub fn reset(&mut self, seed: Option<u64>) -> Reading {
         if let Some(s) = seed {
             self.rng = seeded(s);
         }
-        let i = index(&mut self.rng, self.arena.starts.len());
-        let start = self.arena.starts[i];
-        let mut pose = self.fallback[i];
+        let fixed = &*self.fixed;
+        let i = index(&mut self.rng, fixed.arena.starts.len());
+        let start = fixed.arena.starts[i];
+        let mut pose = fixed.fallback[i];
         if let Start::Region { .. } = start {
             for _ in 0..REGION_TRIES {
                 let p = Self::draw(&start, &mut self.rng);
-                if self.is_clear(p) {
+                if fixed.is_clear(p) {
                     pose = p;
                     break;
                 }
@@ -176,8 +202,9 @@ impl World {
         if action >= N_ACTIONS {
             return Err(SimError::InvalidAction(action));
         }
-        let kin = Kinematics::of(&self.config, action);
-        let moved = kin.drive(&self.config, &self.scene, &self.car, self.pose.to_iso());
+        let f = &*self.fixed;
+        let kin = Kinematics::of(&f.config, action);
+        let moved = kin.drive(&f.config, &f.scene, &f.car, self.pose.to_iso());
         let (mut front, mut rear) = (false, false);
         let mut bump = |p: Vector| {
             if p.x > 1e-3 || (p.x >= -1e-3 && moved.forward) {
@@ -189,9 +216,9 @@ impl World {
         if let Some(p) = moved.contact {
             bump(p);
         }
-        if let Some((_, p)) =
-            self.scene
-                .nearest(&self.car, &moved.pose, TOUCH_SKINS * self.config.skin)
+        if let Some((_, p)) = f
+            .scene
+            .nearest(&f.car, &moved.pose, TOUCH_SKINS * f.config.skin)
         {
             bump(p);
         }
@@ -208,12 +235,10 @@ impl World {
     }
 
     fn sense(&mut self, bumper_front: bool, bumper_rear: bool) -> Reading {
-        let sonar = self.sonars.read(
-            &self.config,
-            &self.scene,
-            &self.pose.to_iso(),
-            &mut self.rng,
-        );
+        let f = &*self.fixed;
+        let sonar = f
+            .sonars
+            .read(&f.config, &f.scene, &self.pose.to_iso(), &mut self.rng);
         Reading {
             bumper_front,
             bumper_rear,
@@ -238,11 +263,8 @@ impl World {
         if !pose.is_finite() {
             return Err(blocked("not finite"));
         }
-        if self
-            .scene
-            .clearance(&self.car, &pose.to_iso(), self.config.skin)
-            <= 0.0
-        {
+        let f = &*self.fixed;
+        if f.scene.clearance(&f.car, &pose.to_iso(), f.config.skin) <= 0.0 {
             return Err(blocked("the car overlaps an obstacle"));
         }
         self.pose = Pose2::from_iso(&pose.to_iso());
@@ -257,18 +279,20 @@ impl World {
 
     /// The arena.
     pub fn arena(&self) -> &Arena {
-        &self.arena
+        &self.fixed.arena
     }
 
     /// The car config.
     pub fn config(&self) -> &CarConfig {
-        &self.config
+        &self.fixed.config
     }
 
     /// Signed clearance (m) of the car at `pose` to the nearest floor obstacle,
     /// capped at `cap`; negative when overlapping. An independent check for tests.
     pub fn clearance_at(&self, pose: Pose2, cap: f32) -> f32 {
-        self.scene.clearance(&self.car, &pose.to_iso(), cap)
+        self.fixed
+            .scene
+            .clearance(&self.fixed.car, &pose.to_iso(), cap)
     }
 
     /// World-frame rays (origin, unit direction) of sonar `s` at the current pose (for rendering).
@@ -277,7 +301,8 @@ impl World {
         if s >= N_SONARS {
             return Vec::new();
         }
-        self.sonars
+        self.fixed
+            .sonars
             .rays(&pose, s)
             .map(|r| ([r.origin.x, r.origin.y], [r.dir.x, r.dir.y]))
             .collect()

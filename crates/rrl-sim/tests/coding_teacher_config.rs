@@ -238,3 +238,72 @@ fn configs_deserialise_with_defaults_for_missing_fields() {
     let coding: Coding = toml::from_str("k = 6\nd_max = 2.5\n").unwrap();
     assert_eq!(coding.n_inputs(), 32);
 }
+
+#[test]
+fn teacher_rewards_beyond_the_networks_bound_are_refused_naming_the_rule() {
+    // The network refuses |R| > 1e6 (MAX_REWARD): such a rule stopped a run at its
+    // first hit without saying which rule it was.
+    for r in ["-1e7", "1000000.5", "3e38"] {
+        let text = format!(
+            "[[rules]]\nwhen = {{ hit = \"front\" }}\nr = 0.5\n[[rules]]\nwhen = {{ hit = \"any\" }}\nr = {r}\n"
+        );
+        match Teacher::from_toml_str(&text) {
+            Err(SimError::InvalidConfig { field, .. }) => assert_eq!(field, "rules[1].r"),
+            other => panic!("r = {r}: {other:?}"),
+        }
+    }
+    let ok = "[[rules]]\nwhen = \"otherwise\"\nr = -1e6\n";
+    assert!(Teacher::from_toml_str(ok).is_ok());
+}
+
+#[test]
+fn teacher_toml_errors_are_teacher_errors_not_arena_errors() {
+    let e = Teacher::from_toml_str("[[rules]\nr = 1").unwrap_err();
+    assert!(matches!(e, SimError::TeacherSyntax(_)), "{e:?}");
+    assert!(e.to_string().starts_with("teacher rules: "), "{e}");
+    assert!(e.to_string().contains("line 1"), "{e}");
+}
+
+#[test]
+fn a_faulty_reading_is_named_as_a_reading_not_a_config() {
+    let coding = Coding::default();
+    let mut out = [0.0; 22];
+    for (sonar, bad) in [(0, f32::NAN), (3, -1.0), (4, f32::INFINITY)] {
+        let mut ranges = [1.0; 5];
+        ranges[sonar] = bad;
+        let e = coding
+            .encode(&reading(false, false, ranges), &mut out)
+            .unwrap_err();
+        assert!(
+            matches!(e, SimError::InvalidReading { sonar: s } if s == sonar),
+            "{e:?}"
+        );
+    }
+}
+
+#[test]
+fn vec_world_worlds_share_the_scene_and_step_like_single_worlds_with_noise() {
+    let arena = Arena::builtin("clutter").unwrap();
+    let mut config = CarConfig::default();
+    config.sonars.iter_mut().for_each(|s| {
+        s.noise_sigma = 0.05;
+        s.dropout = 0.1;
+    });
+    let mut v = rrl_sim::VecWorld::new(&arena, config.clone(), 4, 7).unwrap();
+    let mut outcomes = [rrl_sim::StepOutcome::default(); 4];
+    let mut singles: Vec<_> = (0..4)
+        .map(|i| World::new(&arena, config.clone(), 7 + i).unwrap())
+        .collect();
+    for t in 0..40 {
+        let actions = [t % 6, (t + 2) % 6, (t * 5) % 6, 1];
+        v.step(&actions, &mut outcomes).unwrap();
+        for i in 0..4 {
+            assert_eq!(outcomes[i], singles[i].step(actions[i]).unwrap());
+        }
+    }
+    // A count no memory holds is an error, not an abort.
+    match rrl_sim::VecWorld::new(&arena, config, usize::MAX / 2, 0) {
+        Err(SimError::TooLarge { what }) => assert_eq!(what, "num_worlds"),
+        other => panic!("{:?}", other.map(|v| v.len())),
+    }
+}
