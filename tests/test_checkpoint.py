@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import stat
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -76,3 +80,60 @@ def test_json_export_for_inspection() -> None:
     assert doc["config"]["n_features"] == 20
     w = np.asarray(doc["state"]["w_in"], np.float32).reshape(22, 20)
     np.testing.assert_array_equal(w, net.state()["w_in"])
+
+
+_LOAD = """
+import sys, rrl
+try:
+    rrl.Network.load(sys.argv[1])
+except rrl.RrlError as e:
+    print(type(e).__name__, e)
+"""
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX pipes")
+def test_loading_a_device_a_pipe_or_a_huge_file_is_refused_without_reading_it(
+    tmp_path: Path,
+) -> None:
+    # The whole file was read before the magic was checked: /dev/zero ran out of
+    # memory and a pipe with no writer blocked forever (run in a child to time it).
+    fifo = tmp_path / "pipe.rrl"
+    os.mkfifo(fifo)
+    sparse = tmp_path / "sparse.rrl"
+    with open(sparse, "wb") as f:
+        f.truncate(64 << 30)
+    for path, match in (
+        ("/dev/zero", "not a regular file"),
+        (str(fifo), "not a regular file"),
+        (str(tmp_path), "not a regular file"),
+        (str(sparse), "bad magic"),
+    ):
+        out = subprocess.run(
+            [sys.executable, "-c", _LOAD, path], capture_output=True, text=True, timeout=60
+        )
+        assert out.returncode == 0 and match in out.stdout, (path, out.stdout, out.stderr)
+        kind = "CheckpointError" if match == "bad magic" else "FileError"
+        assert out.stdout.startswith(kind), out.stdout
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX pipes and links")
+def test_saving_follows_a_symlink_and_refuses_a_pipe(tmp_path: Path) -> None:
+    net = rrl.Network(seed=1)
+    (tmp_path / "real").mkdir()
+    (tmp_path / "real" / "net.rrl").write_bytes(b"old")
+    link = tmp_path / "net.rrl"
+    link.symlink_to("real/net.rrl")
+    net.save(link)
+    assert link.is_symlink() and (tmp_path / "real" / "net.rrl").read_bytes() == net.to_bytes()
+    fifo = tmp_path / "pipe.rrl"
+    os.mkfifo(fifo)
+    with pytest.raises(rrl.FileError, match="not a regular file"):
+        net.save(fifo)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+
+
+def test_a_save_removes_what_killed_saves_left_behind(tmp_path: Path) -> None:
+    dead = tmp_path / ".net.rrl.tmp-99999999-0"  # no such process (Linux pids < 2^22)
+    dead.write_bytes(b"partial")
+    rrl.Network(seed=2).save(tmp_path / "net.rrl")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["net.rrl"]

@@ -70,6 +70,7 @@ def test_every_core_error_maps_to_a_named_class() -> None:
         "InvalidState",
         "NumericalError",
         "CheckpointError",
+        "TooLarge",
     }
     assert "RrlError" not in kinds.values(), "a core error falls back to the base class"
     for name in kinds.values():
@@ -94,8 +95,145 @@ def test_a_diverging_predictor_is_refused_and_the_state_stays_valid() -> None:
     for k, v in s.items():
         assert np.isfinite(v).all(), k
     net.set_state(s)  # still a valid state
-    # The diverged predictor keeps refusing (R' is huge for any input) without change.
+    # The refused step, tried again, is refused again and changes nothing.
     with pytest.raises(rrl.NumericalError):
-        net.step(np.zeros(22, np.float32), 0.8)
+        net.step(x, 0.8 if t % 2 else -1.0)
     for k, v in net.state().items():
         np.testing.assert_array_equal(v, s[k], err_msg=k)
+
+
+@pytest.mark.parametrize(
+    ("params", "match"),
+    [
+        ({"n_features": 2.5}, "`n_features`: expected an integer"),
+        ({"n_features": 2**70}, "`n_features`"),
+        ({"n_inputs": -3}, "`n_inputs`"),
+        ({"n_actions": True}, "`n_actions`: expected an integer, got a bool"),
+        ({"n_features": "250"}, "`n_features`: expected an integer"),
+        ({"seed": 2.5}, "`seed`"),
+        ({"seed": 2**64}, "`seed`"),
+        ({"seed": -1}, "`seed`"),
+        ({"alpha": 1e-50}, "`alpha`: .*too small"),
+        ({"mu": -1e-45}, "`mu`"),
+        ({"alpha": 2**1100}, "`alpha`"),
+        ({"alpha": 1e300}, "`alpha`"),
+        ({"neighborhood": 2**80}, "`neighborhood`"),
+    ],
+)
+def test_sizes_seeds_and_rates_of_the_wrong_type_or_scale_are_invalid_config(
+    params: dict[str, object], match: str
+) -> None:
+    # They raised TypeError or OverflowError (the docs say InvalidConfig), or became 0
+    # silently (1e-50 is below f32's smallest normal number).
+    with pytest.raises(rrl.InvalidConfig, match=match):
+        rrl.Network(**params)  # type: ignore[arg-type]
+
+
+def test_numbers_of_numpy_types_are_accepted_as_sizes_seeds_and_rates() -> None:
+    net = rrl.Network(
+        n_inputs=np.int64(22), n_features=np.uint16(100), seed=np.int32(3), alpha=np.float32(0.2)
+    )
+    assert net.n_features == 100 and net.config["alpha"] == np.float32(0.2)
+    assert rrl.Network(alpha=0.0).config["alpha"] == 0.0
+
+
+class _NoFloat:
+    pass
+
+
+@pytest.mark.parametrize(
+    ("x", "reward", "match"),
+    [
+        (np.zeros(22), 1e300, "reward exceeds"),
+        (np.zeros(22), -1e7, "reward exceeds"),
+        (np.zeros(22), "0.8", "reward must be a number"),
+        (np.zeros(22), True, "reward must be a number"),
+        (np.zeros(22), np.float64("nan"), "reward is NaN"),
+        (np.zeros(22), _NoFloat(), "reward must be a number"),
+        (np.full(22, 1e300), None, "element 0 exceeds 10 "),
+        (np.r_[np.zeros(3), -1e30, np.zeros(18)], None, "element 3 exceeds"),
+        ([0.0] * 4 + [1e300] + [0.0] * 17, None, "element 4 exceeds"),
+        (np.zeros(22, "datetime64[s]"), None, "inputs must be numbers.*datetime64"),
+        (np.zeros(22, "timedelta64[s]"), None, "inputs must be numbers"),
+        (np.zeros(22, np.complex64), None, "inputs must be numbers.*complex"),
+        (np.array(["0.5"] * 22), None, "inputs must be numbers"),
+        (np.array([0.5] * 22, dtype=object), None, "inputs must be numbers"),
+        ([0.5] * 21 + [1j], None, "sequence of numbers"),
+    ],
+)
+def test_inputs_and_rewards_that_are_not_numbers_or_too_large_are_refused(
+    x: object, reward: object, match: str
+) -> None:
+    # 1e300 is finite: it was called "NaN or infinite" after its f32 conversion, and
+    # datetime64, complex and string arrays were converted and stepped.
+    net = rrl.Network(seed=0)
+    net.step(np.full(22, 0.3, np.float32))
+    before = net.state()
+    with pytest.raises(rrl.InvalidInput, match=match):
+        net.step(x, reward)  # type: ignore[arg-type]
+    for k, v in net.state().items():
+        np.testing.assert_array_equal(before[k], v, err_msg=k)
+
+
+def test_rewards_and_inputs_of_numpy_and_integer_types_are_accepted() -> None:
+    a, b = rrl.Network(seed=1), rrl.Network(seed=1)
+    x = np.full(22, 0.5, np.float32)
+    a.step(x)
+    b.step(np.ones(22, np.int64) // 2 + x.astype(np.float16))
+    for r in (np.float32(0.8), np.float64(-1.0), 1, np.int8(0)):
+        assert a.step(x, r) == b.step(x, float(r))  # type: ignore[arg-type]
+
+
+def test_a_faulty_reading_is_invalid_input_not_invalid_config() -> None:
+    coding = rrl.Coding()
+    for sonar in ([float("nan"), 1, 1, 1, 1], [1, 1, 1, 1, -0.5], [1, float("inf"), 1, 1, 1]):
+        with pytest.raises(rrl.InvalidInput, match="sonar"):
+            coding.encode(rrl.Reading(sonar=sonar))  # type: ignore[arg-type]
+
+
+_CHILD = """
+import resource, sys
+resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+import numpy as np
+import rrl
+cases = [
+    lambda: rrl.Network(n_inputs=1, n_features=2**28, n_actions=1),
+    lambda: rrl.Network(n_inputs=2**14, n_features=2**14, n_actions=6),
+    lambda: rrl.Network(n_inputs=8, n_features=2**25, n_actions=8),
+    lambda: rrl.VecWorld(10**9),
+    lambda: rrl.run("collision", steps=10**8, record_g=False),
+]
+for i, make in enumerate(cases):
+    try:
+        make()
+        print(i, "built")
+    except rrl.RrlError as e:
+        print(i, type(e).__name__, isinstance(e, MemoryError))
+big = rrl.Network(n_inputs=2**10, n_features=2**15, n_actions=6)
+held = []
+try:
+    while True:
+        held.append(big.copy())
+except rrl.RrlError as e:
+    print("copy", type(e).__name__)
+del held
+print("state", len(big.state()), len(big.to_bytes()) > 0)
+"""
+
+
+def test_sizes_too_large_for_memory_raise_too_large_instead_of_aborting() -> None:
+    # Under a 3 GiB address-space limit these aborted the interpreter ("memory
+    # allocation failed", rc 134); the docs promise TooLarge.
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, "-c", _CHILD], capture_output=True, text=True, timeout=600
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    lines = out.stdout.splitlines()
+    for i in range(4):
+        assert f"{i} TooLarge True" in lines, out.stdout
+    assert lines[4] in ("4 built", "4 TooLarge True"), out.stdout
+    assert "copy TooLarge" in lines and "state 14 True" in lines, out.stdout
+    assert issubclass(rrl.TooLarge, rrl.InvalidConfig) and issubclass(rrl.TooLarge, MemoryError)

@@ -26,9 +26,11 @@ def test_every_sim_error_maps_to_a_named_class() -> None:
         "InvalidConfig",
         "InvalidAction",
         "InvalidArena",
+        "InvalidInput",
         "BlockedPose",
         "ShapeMismatch",
         "FileError",
+        "TooLarge",
     }
     for name in kinds.values():
         cls = getattr(rrl, name)
@@ -304,3 +306,18 @@ def test_render_draws_room_car_and_rays() -> None:
     np.testing.assert_array_equal(img, vimg)
     with pytest.raises(rrl.InvalidConfig, match="image size"):
         rrl.render(w, 0, 10)
+
+
+def test_teacher_toml_errors_are_invalid_config_naming_the_rules() -> None:
+    # They were raised as InvalidArena ("arena file: ...").
+    with pytest.raises(rrl.InvalidConfig, match=r"teacher rules: .*line 1") as e:
+        rrl.Teacher.from_toml("[[rules]\nr = 1")
+    assert not isinstance(e.value, rrl.InvalidArena)
+
+
+def test_teacher_rules_beyond_the_networks_reward_bound_are_refused_by_name() -> None:
+    for r in (-1e7, 2e6, 1e300):
+        with pytest.raises(rrl.InvalidConfig, match=r"rules\[1\]\.r"):
+            rrl.Teacher.from_rules(
+                [{"when": {"hit": "front"}, "r": 0.5}, {"when": {"hit": "any"}, "r": r}]
+            )

@@ -122,3 +122,55 @@ def test_empty_mask_column_is_refused() -> None:
     s["elig_in"][:, 0] = 0
     with pytest.raises(rrl.InvalidState, match="`mask_in` is invalid: a feature has no input"):
         rrl.Network().set_state(s)
+
+
+def trained_with(seed: int = 0, steps: int = 30, **params: Any) -> rrl.Network:
+    net = rrl.Network(seed=seed, **params)
+    rng = np.random.default_rng(seed)
+    for t in range(steps):
+        net.step(rng.uniform(0, 1, 22).astype(np.float32), 0.8 if t % 3 else -1.0)
+    return net
+
+
+LAYOUTS = {
+    "fortran": np.asfortranarray,
+    "transposed twice": lambda a: np.ascontiguousarray(a.T).T,
+    "strided": lambda a: np.repeat(a, 2, axis=-1)[..., ::2],
+    "reversed twice": lambda a: np.ascontiguousarray(a[::-1])[::-1],
+}
+
+
+@pytest.mark.parametrize("layout", list(LAYOUTS))
+def test_arrays_in_any_memory_order_are_read_in_their_logical_order(layout: str) -> None:
+    # Column-major arrays (e.g. from pandas) were read in memory order: an F-ordered
+    # `w_in` was refused for a false reason, an F-ordered `elig_in` accepted transposed.
+    for params in ({}, {"p_in": 1.0}):
+        src = trained_with(5, **params)
+        s: dict[str, Any] = src.state()
+        relaid = {k: LAYOUTS[layout](v) if v.ndim else v for k, v in s.items()}
+        net = rrl.Network(seed=9, **params)
+        net.set_state(relaid)
+        for k, v in s.items():
+            np.testing.assert_array_equal(net.state()[k], v, err_msg=f"{layout} {k} {params}")
+
+
+@pytest.mark.parametrize("key", ["mask_in", "mask_out", "has_prev"])
+def test_bool_arrays_holding_bytes_other_than_0_and_1_are_refused(key: str) -> None:
+    # `.view(np.bool_)` of other bytes was accepted (undefined behaviour in Rust), and
+    # the network then stepped, saved, and its checkpoint did not load.
+    net = trained_with(2)
+    before = net.state()
+    s: dict[str, Any] = net.state()
+    raw = np.array(s[key]).view(np.uint8)
+    raw[raw == 1] = 2
+    s[key] = raw.view(np.bool_)
+    if key == "has_prev":
+        # A 0-d array goes through numpy's own bool conversion: 2 reads as True.
+        net.set_state(s)
+        assert net.state()["has_prev"]
+        return
+    with pytest.raises(rrl.InvalidState, match=f"`{key}`.*0 or 1"):
+        net.set_state(s)
+    for k, v in before.items():
+        np.testing.assert_array_equal(net.state()[k], v, err_msg=k)
+    rrl.Network.from_bytes(net.to_bytes())  # still a network that saves and loads

@@ -122,3 +122,63 @@ def test_render_gives_one_frame_per_car() -> None:
     frames = envs.render()
     assert frames is not None and len(frames) == 2
     assert all(f.shape == (60, 90, 3) and f.dtype == np.uint8 for f in frames)
+
+
+def test_a_wrong_batch_size_is_refused_before_any_world_moves() -> None:
+    # `rewards` of the wrong length was refused only after the worlds had moved.
+    worlds = rrl.VecWorld(3, "lab", seed=1)
+    before = worlds.info()["pose"]
+    teacher = rrl.Teacher("3b")
+    for kwargs in (
+        {"teacher": teacher, "rewards": np.zeros(2)},
+        {"teacher": teacher, "rewards": np.zeros(4)},
+        {"rewards": np.zeros(3)},
+        {"teacher": teacher},
+        {"active": [True, False]},
+    ):
+        with pytest.raises(rrl.RrlError):
+            worlds.step(np.array([1, 1, 1]), **kwargs)
+        np.testing.assert_array_equal(worlds.info()["pose"], before, err_msg=str(kwargs))
+    with pytest.raises(rrl.ShapeMismatch):
+        worlds.step(np.array([1, 1]))
+    np.testing.assert_array_equal(worlds.info()["pose"], before)
+
+
+def test_a_refused_step_after_an_episode_end_does_not_reset_the_car_twice() -> None:
+    # The autoreset ran before the actions were checked, so the retry reset the car
+    # again (another start from its generator).
+    def run(fail_once: bool) -> np.ndarray:
+        envs = rrl.CarVectorEnv(num_envs=2, arena="room", max_episode_steps=2)
+        envs.reset(seed=3)
+        envs.step(np.array([1, 1]))
+        envs.step(np.array([1, 1]))  # both truncate: the next step resets them
+        envs.step(np.array([1, 1]))  # the reset step
+        envs.step(np.array([2, 2]))
+        envs.step(np.array([2, 2]))  # truncate again: car 0 and 1 reset next
+        if fail_once:
+            with pytest.raises(rrl.ShapeMismatch):
+                envs.step(np.array([1, 1, 1]))
+        obs = envs.step(np.array([4, 4]))[0]
+        return np.vstack([obs, envs.step(np.array([0, 0]))[0]])
+
+    np.testing.assert_array_equal(run(True), run(False))
+
+
+@pytest.mark.parametrize("mode", ["coded", "raw"])
+def test_observations_written_into_arrays_of_any_memory_order_are_the_same(mode: str) -> None:
+    # A Fortran-ordered `out` was filled in memory order, scrambling the rows.
+    worlds = rrl.VecWorld(4, "clutter", seed=2)
+    worlds.step(np.array([0, 1, 2, 3]))
+    width = worlds.n_inputs if mode == "coded" else rrl.N_RAW
+    write = worlds.encode if mode == "coded" else worlds.read_raw
+    ref = np.empty((4, width), np.float32)
+    write(ref)
+    for out in (
+        np.empty((4, width), np.float32, order="F"),
+        np.empty((width, 4), np.float32).T,
+        np.empty((4, 2 * width), np.float32)[:, ::2],
+    ):
+        write(out)
+        np.testing.assert_array_equal(out, ref)
+    with pytest.raises(rrl.ShapeMismatch):
+        write(np.empty((4, width), np.float64))

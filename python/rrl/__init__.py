@@ -56,6 +56,7 @@ from .errors import (
     NumericalError,
     RrlError,
     ShapeMismatch,
+    TooLarge,
 )
 from .experiment import ExperimentConfig, load_config
 from .runs import Run, load, run
@@ -107,6 +108,7 @@ __all__ = [
     "Snapshot",
     "StepOutcome",
     "Teacher",
+    "TooLarge",
     "VecWorld",
     "World",
     "__version__",

@@ -292,8 +292,10 @@ class VecWorld:
         active: Sequence[bool] | None = None,
         teacher: Teacher | None = None,
         rewards: npt.NDArray[np.float64] | None = None,
+        reset: Sequence[bool] | None = None,
     ) -> None:
-        """Step the (active) worlds; write the teacher's R into ``rewards``."""
+        """Reset the ``reset`` worlds, step the (active) ones; write the teacher's R
+        into ``rewards``. Every argument is checked before any world moves."""
     def encode(self, out: npt.NDArray[np.float32]) -> None:
         """Code every world's reading into ``out`` (N, n_inputs)."""
     def read_raw(self, out: npt.NDArray[np.float32]) -> None:

@@ -17,6 +17,7 @@ __all__ = [
     "NumericalError",
     "RrlError",
     "ShapeMismatch",
+    "TooLarge",
 ]
 
 
@@ -27,6 +28,12 @@ class RrlError(Exception):
 class InvalidConfig(RrlError, ValueError):
     """A configuration parameter is unknown, of the wrong type, or out of range.
     The message names the parameter and what it must satisfy."""
+
+
+class TooLarge(InvalidConfig, MemoryError):
+    """Sizes that validate but need more memory than can be had (a network's
+    ``n_inputs * n_features``, a ``VecWorld``'s ``num_worlds``, a run's log): refused
+    with this error instead of the process aborting. The message names the size."""
 
 
 class ShapeMismatch(RrlError, ValueError):

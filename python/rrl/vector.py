@@ -153,12 +153,12 @@ class CarVectorEnv(VectorEnv[Obs, npt.NDArray[np.int64], npt.NDArray[Any]]):
     ) -> tuple[Obs, npt.NDArray[Any], npt.NDArray[Any], npt.NDArray[Any], dict[str, Any]]:
         """Step every car (``InvalidAction`` for an action outside 0..6)."""
         actions = np.asarray(actions)
-        if self._autoreset.any():
-            for i in np.flatnonzero(self._autoreset):
-                self.worlds.reset_world(int(i))
         active = ~self._autoreset
         rewards = np.zeros(self.num_envs, dtype=np.float64)
-        self.worlds.step(actions, active.tolist(), self.teacher, rewards)
+        # The cars whose episode ended are reset in the same call, after every argument
+        # is checked: a refused step resets nothing, so a retry does not reset twice.
+        reset = self._autoreset.tolist()
+        self.worlds.step(actions, active.tolist(), self.teacher, rewards, reset=reset)
         self._steps = np.where(active, self._steps + 1, 0)
         terminations = np.zeros(self.num_envs, dtype=np.bool_)
         if self.max_episode_steps is None:

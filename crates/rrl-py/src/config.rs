@@ -67,6 +67,45 @@ pub fn from_kwargs(
     Ok(base)
 }
 
+/// A Python integer (an `int`, a numpy integer: anything with `__index__`, but not a
+/// bool or a float) that fits `T`; `Err` says what is wrong, for a message naming the
+/// parameter.
+pub fn integer<T: TryFrom<i128>>(value: &Bound<'_, PyAny>) -> Result<T, &'static str> {
+    if value.is_instance_of::<pyo3::types::PyBool>() {
+        return Err("expected an integer, got a bool");
+    }
+    let Ok(index) = value.call_method0("__index__") else {
+        return Err("expected an integer");
+    };
+    let n: i128 = index.extract().map_err(|_| "out of range")?;
+    T::try_from(n).map_err(|_| "out of range")
+}
+
+/// A Python real number (an `int`, a `float`, a numpy scalar, but not a bool) as f64;
+/// `Err` says what is wrong.
+pub fn real(value: &Bound<'_, PyAny>) -> Result<f64, &'static str> {
+    if value.is_instance_of::<pyo3::types::PyBool>() {
+        return Err("expected a number, got a bool");
+    }
+    let is_number =
+        value.hasattr("__float__").unwrap_or(false) || value.hasattr("__index__").unwrap_or(false);
+    if !is_number || value.is_instance_of::<pyo3::types::PyString>() {
+        return Err("expected a number");
+    }
+    value.extract::<f64>().map_err(|_| "out of range")
+}
+
+/// `x` as the f32 the core keeps, refusing what f32 would silently change: a non-zero
+/// value below f32's smallest normal magnitude (it would become 0 or subnormal).
+/// Magnitudes beyond f32 become infinite and are refused by the core's checks.
+pub fn to_f32(x: f64) -> Result<f32, &'static str> {
+    let y = x as f32;
+    if x != 0.0 && x.is_finite() && y.abs() < f32::MIN_POSITIVE {
+        return Err("too small: non-zero values below 1.2e-38 in magnitude round to 0 in f32");
+    }
+    Ok(y)
+}
+
 fn set(py: Python<'_>, c: &mut NetworkConfig, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
     let bad = |what: &str| {
         raise(
@@ -76,19 +115,13 @@ fn set(py: Python<'_>, c: &mut NetworkConfig, key: &str, value: &Bound<'_, PyAny
         )
     };
     if let Some((_, field)) = FLOATS.iter().find(|f| f.0 == key) {
-        if value.is_instance_of::<pyo3::types::PyBool>() {
-            return Err(bad("expected a number, got a bool"));
-        }
-        let x: f64 = value.extract().map_err(|_| bad("expected a number"))?;
-        *field(c) = x as f32;
+        *field(c) = real(value).and_then(to_f32).map_err(bad)?;
         return Ok(());
     }
     if let Some((_, field)) = SIZES.iter().find(|f| f.0 == key) {
-        if value.is_instance_of::<pyo3::types::PyBool>() {
-            return Err(bad("expected an integer, got a bool"));
-        }
-        let n: i64 = value.extract().map_err(|_| bad("expected an integer"))?;
-        *field(c) = usize::try_from(n).map_err(|_| bad("must be >= 0"))?;
+        *field(c) = integer::<i64>(value)
+            .and_then(|n| usize::try_from(n).map_err(|_| "must be >= 0"))
+            .map_err(bad)?;
         return Ok(());
     }
     Err(raise(

@@ -36,6 +36,8 @@ pub enum Kind {
     FileError,
     /// A checkpoint that is truncated, corrupted or of another version (`ValueError`).
     Checkpoint,
+    /// Sizes that need more memory than can be had (`InvalidConfig`, `MemoryError`).
+    TooLarge,
 }
 
 impl Kind {
@@ -52,6 +54,7 @@ impl Kind {
             Kind::BlockedPose => "BlockedPose",
             Kind::FileError => "FileError",
             Kind::Checkpoint => "CheckpointError",
+            Kind::TooLarge => "TooLarge",
         }
     }
 }
@@ -66,7 +69,7 @@ pub fn kind_of(err: &Error) -> Kind {
         | Error::InvalidReading { .. }
         | Error::InputTooLarge { .. }
         | Error::RewardTooLarge => Kind::InvalidInput,
-        Error::TooLarge { .. } => Kind::InvalidConfig,
+        Error::TooLarge { .. } => Kind::TooLarge,
         Error::InvalidState { .. } => Kind::InvalidState,
         Error::NumericalOverflow { .. } => Kind::NumericalError,
         Error::Checkpoint { .. } => Kind::Checkpoint,
@@ -86,6 +89,9 @@ pub fn sim_kind_of(err: &SimError) -> Kind {
         SimError::BlockedPose { .. } => Kind::BlockedPose,
         SimError::BufferSize { .. } => Kind::ShapeMismatch,
         SimError::Io(_) => Kind::FileError,
+        SimError::TeacherSyntax(_) => Kind::InvalidConfig,
+        SimError::InvalidReading { .. } => Kind::InvalidInput,
+        SimError::TooLarge { .. } => Kind::TooLarge,
         // `SimError` is non-exhaustive: a variant added later is still an RrlError.
         _ => Kind::Base,
     }
@@ -120,6 +126,21 @@ pub fn sim_to_py(err: SimError) -> PyErr {
 /// As [`sim_to_py`], the message prefixed with `context` (e.g. the file path).
 pub fn sim_to_py_in(context: &str, err: SimError) -> PyErr {
     Python::attach(|py| raise(py, sim_kind_of(&err), format!("{context}: {err}")))
+}
+
+/// A checkpoint that could not be read (`FileError`) or was refused (the core error's
+/// class), the message prefixed with the path.
+pub fn load_to_py(path: &std::path::Path, err: rrl_core::checkpoint::LoadError) -> PyErr {
+    use rrl_core::checkpoint::LoadError;
+    let at = path.display();
+    Python::attach(|py| match err {
+        LoadError::Io(e) => raise(
+            py,
+            Kind::FileError,
+            format!("cannot read checkpoint {at}: {e}"),
+        ),
+        LoadError::Invalid(e) => raise(py, kind_of(&e), format!("{at}: {e}")),
+    })
 }
 
 /// `Result<T, rrl_core::Error>` → `PyResult<T>`.
@@ -167,6 +188,9 @@ pub fn _sim_error_kinds() -> Vec<(String, &'static str)> {
             got: 3,
         },
         SimError::Io(std::io::Error::from(std::io::ErrorKind::NotFound)),
+        rrl_sim::Teacher::from_toml_str("[[rules]").unwrap_err(),
+        SimError::InvalidReading { sonar: 2 },
+        SimError::TooLarge { what: "num_worlds" },
     ];
     samples
         .iter()

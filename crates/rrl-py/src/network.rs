@@ -6,7 +6,7 @@ use pyo3::types::{PyDict, PyTuple};
 use rrl_core::{Network, NetworkConfig};
 
 use crate::config;
-use crate::error::{IntoPyResult, Kind, raise};
+use crate::error::{IntoPyResult, Kind, raise, to_py};
 use crate::state;
 
 /// The learning controller of SPEC 1: `Network(n_inputs=22, n_features=250,
@@ -38,71 +38,154 @@ impl PyNetwork {
                 return f(&mut self.inner, slice); // no copy
             }
         }
-        self.buf.clear();
-        if let Ok(arr) = inputs.cast::<PyUntypedArray>() {
-            if arr.ndim() != 1 {
-                let msg = format!("inputs must be 1-D, got shape {:?}", arr.shape());
-                return Err(raise(py, Kind::ShapeMismatch, msg));
+        let mut buf = core::mem::take(&mut self.buf);
+        buf.clear();
+        let read = inputs_f64(py, inputs).and_then(|xs| {
+            // A finite value beyond f32's range would read as infinite after the cast.
+            if let Some(index) = xs.iter().position(|&x| beyond_f32(x)) {
+                return Err(to_py(rrl_core::Error::InputTooLarge { index }));
             }
-            let as_f32 = inputs.call_method1("astype", ("float32",))?;
-            let arr = as_f32.cast::<PyArray1<f32>>()?.try_readonly()?;
-            self.buf.extend(arr.as_array().iter());
-        } else {
-            let xs: Vec<f64> = inputs.extract().map_err(|_| {
-                raise(
-                    py,
-                    Kind::InvalidInput,
-                    "inputs must be a 1-D sequence of numbers".to_string(),
-                )
-            })?;
-            self.buf.extend(xs.iter().map(|&x| x as f32));
-        }
-        let buf = core::mem::take(&mut self.buf);
-        let out = f(&mut self.inner, &buf);
+            buf.try_reserve(xs.len())
+                .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "inputs" }))?;
+            buf.extend(xs.iter().map(|&x| x as f32));
+            Ok(())
+        });
+        let out = read.and_then(|()| f(&mut self.inner, &buf));
         self.buf = buf;
         out
     }
 }
 
+/// The inputs as f64: a 1-D numpy array of integers, floats or bools (bools only 0 or
+/// 1), or a sequence of Python numbers; anything else (datetimes, complex numbers,
+/// strings, objects) is `InvalidInput`.
+fn inputs_f64(py: Python<'_>, inputs: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let not_numbers = |what: String| raise(py, Kind::InvalidInput, what);
+    let Ok(arr) = inputs.cast::<PyUntypedArray>() else {
+        return inputs
+            .extract::<Vec<f64>>()
+            .map_err(|_| not_numbers("inputs must be a 1-D sequence of numbers".to_string()));
+    };
+    if arr.ndim() != 1 {
+        let msg = format!("inputs must be 1-D, got shape {:?}", arr.shape());
+        return Err(raise(py, Kind::ShapeMismatch, msg));
+    }
+    let dtype = arr.dtype();
+    let kind: char = dtype.getattr("kind")?.extract()?;
+    if !matches!(kind, 'f' | 'i' | 'u' | 'b') {
+        let msg = format!("inputs must be numbers (int, float or bool), got dtype {dtype}");
+        return Err(not_numbers(msg));
+    }
+    if kind == 'b' {
+        let bytes = inputs.call_method1("view", ("uint8",))?;
+        let bytes = bytes.cast::<PyArray1<u8>>()?.try_readonly()?;
+        if bytes.as_array().iter().any(|&b| b > 1) {
+            return Err(not_numbers(
+                "a bool input holds a byte other than 0 or 1".into(),
+            ));
+        }
+    }
+    let as_f64 = inputs.call_method1("astype", ("float64",))?;
+    let arr = as_f64.cast::<PyArray1<f64>>()?.try_readonly()?;
+    Ok(arr.as_array().iter().copied().collect())
+}
+
+/// A reward from Python: `None` (no reinforcement), or a real number (not a bool, a
+/// string or an object without `__float__`). A finite value beyond f32's range (1e300)
+/// is too large, not "infinite" as its f32 conversion would make it.
+fn reward_of(py: Python<'_>, reward: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f32>> {
+    let Some(r) = reward.filter(|r| !r.is_none()) else {
+        return Ok(None);
+    };
+    let x = config::real(r).map_err(|_| {
+        let tname = r
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".into(), |n| n.to_string());
+        raise(
+            py,
+            Kind::InvalidInput,
+            format!("reward must be a number or None, got {tname}"),
+        )
+    })?;
+    if beyond_f32(x) {
+        return Err(to_py(rrl_core::Error::RewardTooLarge));
+    }
+    Ok(Some(x as f32))
+}
+
+/// Finite, but infinite as an f32: too large, not "NaN or infinite".
+fn beyond_f32(x: f64) -> bool {
+    x.is_finite() && (x as f32).is_infinite()
+}
+
+/// A copy of `v` as a numpy array, or `TooLarge` (numpy's own allocation of a large
+/// array would panic inside the bindings instead).
+pub(crate) fn array_of<'py, T: numpy::Element + Clone>(
+    py: Python<'py>,
+    v: &[T],
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let mut copy = Vec::new();
+    copy.try_reserve_exact(v.len())
+        .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "n_features" }))?;
+    copy.extend_from_slice(v);
+    Ok(PyArray1::from_vec(py, copy))
+}
+
 #[pymethods]
 impl PyNetwork {
     #[new]
-    #[pyo3(signature = (n_inputs=22, n_features=250, n_actions=6, seed=0, **params))]
+    #[pyo3(
+        signature = (n_inputs=None, n_features=None, n_actions=None, seed=None, **params),
+        text_signature = "(n_inputs=22, n_features=250, n_actions=6, seed=0, **params)"
+    )]
     fn new(
         py: Python<'_>,
-        n_inputs: i64,
-        n_features: i64,
-        n_actions: i64,
-        seed: i128,
+        n_inputs: Option<&Bound<'_, PyAny>>,
+        n_features: Option<&Bound<'_, PyAny>>,
+        n_actions: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let size = |name: &str, n: i64| {
-            usize::try_from(n).map_err(|_| {
+        let size = |name: &str, v: Option<&Bound<'_, PyAny>>, default: usize| {
+            let Some(v) = v else { return Ok(default) };
+            config::integer::<usize>(v).map_err(|what| {
+                let what = if what == "out of range" {
+                    "must be an integer >= 1"
+                } else {
+                    what
+                };
                 raise(
                     py,
                     Kind::InvalidConfig,
-                    format!("invalid parameter `{name}`: must be >= 1, got {n}"),
+                    format!("invalid parameter `{name}`: {what}, got {v}"),
                 )
             })
         };
-        let seed = u64::try_from(seed).map_err(|_| {
-            raise(
-                py,
-                Kind::InvalidConfig,
-                format!("invalid `seed`: must be in [0, 2^64), got {seed}"),
-            )
-        })?;
+        let seed = match seed {
+            None => 0,
+            Some(s) => config::integer::<u64>(s).map_err(|what| {
+                raise(
+                    py,
+                    Kind::InvalidConfig,
+                    format!("invalid `seed`: must be an integer in [0, 2^64) ({what}), got {s}"),
+                )
+            })?,
+        };
         let (ni, nf, na) = (
-            size("n_inputs", n_inputs)?,
-            size("n_features", n_features)?,
-            size("n_actions", n_actions)?,
+            size("n_inputs", n_inputs, 22)?,
+            size("n_features", n_features, 250)?,
+            size("n_actions", n_actions, 6)?,
         );
         let cfg = config::from_kwargs(py, NetworkConfig::with_sizes(ni, nf, na), params)?;
         let inner = Network::new(cfg, seed).py()?;
+        let mut buf = Vec::new();
+        buf.try_reserve_exact(ni)
+            .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "n_inputs" }))?;
         Ok(Self {
             inner,
             seed: Some(seed),
-            buf: Vec::with_capacity(ni),
+            buf,
         })
     }
 
@@ -114,9 +197,9 @@ impl PyNetwork {
         &mut self,
         py: Python<'_>,
         inputs: &Bound<'_, PyAny>,
-        reward: Option<f64>,
+        reward: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        let reward = reward.map(|r| r as f32);
+        let reward = reward_of(py, reward)?;
         self.with_inputs(py, inputs, |net, x| Ok(net.step(x, reward).py()?.action))
     }
 
@@ -136,11 +219,11 @@ impl PyNetwork {
             ));
         };
         let d = PyDict::new(py);
-        d.set_item("z", PyArray1::from_slice(py, r.z))?;
-        d.set_item("f", PyArray1::from_slice(py, r.f))?;
-        d.set_item("winners", PyArray1::from_slice(py, r.winners))?;
-        d.set_item("g", PyArray1::from_slice(py, r.g))?;
-        d.set_item("votes", PyArray1::from_slice(py, r.votes))?;
+        d.set_item("z", array_of(py, r.z)?)?;
+        d.set_item("f", array_of(py, r.f)?)?;
+        d.set_item("winners", array_of(py, r.winners)?)?;
+        d.set_item("g", array_of(py, r.g)?)?;
+        d.set_item("votes", array_of(py, r.votes)?)?;
         d.set_item("r_internal", f64::from(r.r_internal))?;
         d.set_item("prediction", f64::from(r.prediction))?;
         d.set_item("action", r.action)?;
@@ -149,7 +232,8 @@ impl PyNetwork {
 
     /// SPEC 1.1's state: a dict of numpy arrays (copies).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        state::to_dict(py, self.inner.state(), self.inner.config())
+        let s = self.inner.try_state().py()?;
+        state::to_dict(py, s, self.inner.config())
     }
 
     /// Replace the state; shapes, dtypes and invariants are checked first, and a
@@ -165,8 +249,8 @@ impl PyNetwork {
     }
 
     /// M_j of eq. 23 for every feature, in (0, 1].
-    fn plasticity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        PyArray1::from_slice(py, self.inner.plasticity())
+    fn plasticity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        array_of(py, self.inner.plasticity())
     }
 
     /// The resolved configuration, as a dict of SPEC names.
@@ -210,7 +294,7 @@ impl PyNetwork {
     /// Save a checkpoint (config, state and generator; SPEC 1.1 plus the noise stream)
     /// to `path`, atomically: a crash mid-save leaves the previous file intact.
     fn save(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
-        let bytes = rrl_core::checkpoint::encode(&self.inner);
+        let bytes = rrl_core::checkpoint::try_encode(&self.inner).py()?;
         rrl_core::checkpoint::write_atomic(&path, &bytes).map_err(|e| {
             let msg = format!("cannot write checkpoint {}: {e}", path.display());
             raise(py, Kind::FileError, msg)
@@ -219,27 +303,16 @@ impl PyNetwork {
 
     /// Load a checkpoint written by `save` (or by the onboard controller). Truncated,
     /// corrupted, wrong-version or wrong-size files raise `CheckpointError`.
+    /// Only a regular file is read, its header first (a device, a pipe or a file that
+    /// is not a checkpoint is refused before its content is read).
     #[staticmethod]
-    fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        let bytes = std::fs::read(&path).map_err(|e| {
-            raise(
-                py,
-                Kind::FileError,
-                format!("cannot read checkpoint {}: {e}", path.display()),
-            )
-        })?;
-        let inner = rrl_core::checkpoint::decode(&bytes).map_err(|e| {
-            raise(
-                py,
-                crate::error::kind_of(&e),
-                format!("{}: {e}", path.display()),
-            )
-        })?;
-        let n_in = inner.config().n_inputs;
+    fn load(path: std::path::PathBuf) -> PyResult<Self> {
+        let inner =
+            rrl_core::checkpoint::load(&path).map_err(|e| crate::error::load_to_py(&path, e))?;
         Ok(Self {
             inner,
             seed: None,
-            buf: Vec::with_capacity(n_in),
+            buf: Vec::new(),
         })
     }
 
@@ -249,36 +322,36 @@ impl PyNetwork {
     }
 
     /// The checkpoint as bytes (what `save` writes).
-    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
-        pyo3::types::PyBytes::new(py, &rrl_core::checkpoint::encode(&self.inner))
+    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+        let bytes = rrl_core::checkpoint::try_encode(&self.inner).py()?;
+        Ok(pyo3::types::PyBytes::new(py, &bytes))
     }
 
     /// A network from checkpoint bytes.
     #[staticmethod]
     fn from_bytes(data: &[u8]) -> PyResult<Self> {
         let inner = rrl_core::checkpoint::decode(data).py()?;
-        let n_in = inner.config().n_inputs;
         Ok(Self {
             inner,
             seed: None,
-            buf: Vec::with_capacity(n_in),
+            buf: Vec::new(),
         })
     }
 
     /// An independent copy (same state and generator: it continues identically).
-    fn copy(&self) -> Self {
-        Self {
-            inner: self.inner.clone(),
+    fn copy(&self) -> PyResult<Self> {
+        Ok(Self {
+            inner: self.inner.try_clone().py()?,
             seed: self.seed,
             buf: Vec::new(),
-        }
+        })
     }
 
-    fn __copy__(&self) -> Self {
+    fn __copy__(&self) -> PyResult<Self> {
         self.copy()
     }
 
-    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> PyResult<Self> {
         self.copy()
     }
 

@@ -3,13 +3,14 @@
 //! Every key is checked for presence, dtype and shape here and named in the error;
 //! the invariants (masks, sums, signs) are checked by `rrl_core::NetworkState::validate`.
 
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 use rrl_core::{NetworkConfig, NetworkState};
 
-use crate::error::{Kind, raise};
+use crate::error::{Kind, raise, to_py};
+use crate::network::array_of;
 
 /// SPEC 1.1's keys, in its order.
 pub const KEYS: [&str; 14] = [
@@ -43,8 +44,8 @@ pub fn to_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (ni, nf, na) = (c.n_inputs, c.n_features, c.n_actions);
     let d = PyDict::new(py);
-    let m2 = |v: &[f32], r: usize, k: usize| PyArray1::from_slice(py, v).reshape([r, k]);
-    let b2 = |v: &[bool], r: usize, k: usize| PyArray1::from_slice(py, v).reshape([r, k]);
+    let m2 = |v: &[f32], r: usize, k: usize| array_of(py, v)?.reshape([r, k]);
+    let b2 = |v: &[bool], r: usize, k: usize| array_of(py, v)?.reshape([r, k]);
     d.set_item("w_in", m2(&s.w_in, ni, nf)?)?;
     d.set_item("mask_in", b2(&s.mask_in, ni, nf)?)?;
     d.set_item("w_out", m2(&s.w_out, nf, na)?)?;
@@ -58,7 +59,7 @@ pub fn to_dict<'py>(
         ("solid", &s.solid),
         ("g", &s.g),
     ] {
-        d.set_item(key, PyArray1::from_slice(py, v))?;
+        d.set_item(key, array_of(py, v)?)?;
     }
     let np = numpy(py)?;
     let scalar =
@@ -110,7 +111,17 @@ pub fn from_dict(
         array::<f32>(py, key, &get(key)?, shape, "float32")
     };
     let bools = |key: &str, shape: &[usize]| -> PyResult<Vec<bool>> {
-        array::<bool>(py, key, &get(key)?, shape, "bool")
+        let value = get(key)?;
+        checked(py, key, &value, shape, "bool")?;
+        // Read as bytes: a bool array from `.view(np.bool_)` may hold other bytes,
+        // which are not bools in Rust.
+        let bytes = value.call_method1("view", ("uint8",))?;
+        let bytes = array::<u8>(py, key, &bytes, shape, "uint8")?;
+        if bytes.iter().any(|&b| b > 1) {
+            let msg = format!("state key `{key}` holds a byte other than 0 or 1 (not a bool)");
+            return Err(raise(py, Kind::InvalidState, msg));
+        }
+        Ok(bytes.into_iter().map(|b| b == 1).collect())
     };
     Ok(NetworkState {
         w_in: f32s("w_in", &[ni, nf])?,
@@ -130,8 +141,9 @@ pub fn from_dict(
     })
 }
 
-/// A numpy array of exactly `dtype` and `shape`, copied out (without an intermediate copy
-/// when it is contiguous).
+/// A numpy array of exactly `dtype` and `shape`, copied out in its logical (row-major)
+/// order whatever its memory order: directly when it is C-contiguous, element by
+/// element otherwise (a Fortran-ordered array's memory is its transpose).
 fn array<T: numpy::Element + Copy>(
     py: Python<'_>,
     key: &str,
@@ -139,6 +151,31 @@ fn array<T: numpy::Element + Copy>(
     shape: &[usize],
     dtype: &str,
 ) -> PyResult<Vec<T>> {
+    checked(py, key, value, shape, dtype)?;
+    let Ok(typed) = value.cast::<PyArrayDyn<T>>() else {
+        let got = value.cast::<PyUntypedArray>()?.dtype().str()?;
+        let msg = format!("state key `{key}` has dtype {got}, expected {dtype}");
+        return Err(raise(py, Kind::InvalidState, msg));
+    };
+    let ro = typed.try_readonly()?;
+    let mut out = Vec::new();
+    out.try_reserve_exact(ro.len())
+        .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "state" }))?;
+    match ro.as_slice() {
+        Ok(s) if typed.is_c_contiguous() => out.extend_from_slice(s),
+        _ => out.extend(ro.as_array().iter().copied()),
+    }
+    Ok(out)
+}
+
+/// That `value` is a numpy array of `shape`, and of `dtype` (by numpy's name).
+fn checked(
+    py: Python<'_>,
+    key: &str,
+    value: &Bound<'_, PyAny>,
+    shape: &[usize],
+    dtype: &str,
+) -> PyResult<()> {
     let Ok(untyped) = value.cast::<PyUntypedArray>() else {
         let tname = value.get_type().name()?;
         let msg = format!("state key `{key}` must be a numpy array of dtype {dtype}, got {tname}");
@@ -152,16 +189,13 @@ fn array<T: numpy::Element + Copy>(
         );
         return Err(raise(py, Kind::ShapeMismatch, msg));
     }
-    let Ok(typed) = value.cast::<PyArrayDyn<T>>() else {
+    let name: String = untyped.dtype().getattr("name")?.extract()?;
+    if name != dtype {
         let got = untyped.dtype().str()?;
         let msg = format!("state key `{key}` has dtype {got}, expected {dtype}");
         return Err(raise(py, Kind::InvalidState, msg));
-    };
-    let ro = typed.try_readonly()?;
-    Ok(match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => ro.as_array().iter().copied().collect(),
-    })
+    }
+    Ok(())
 }
 
 /// A Python scalar or a 0-d array, converted to `T`.

@@ -5,7 +5,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrl_sim::{Coding, N_SONARS, StepOutcome, VecWorld};
 
-use crate::error::{IntoPyResult, Kind, raise};
+use crate::config;
+use crate::error::{IntoPyResult, Kind, raise, sim_to_py};
 use crate::teacher::{PyTeacher, r_to_f64};
 use crate::world::{N_RAW, PyWorld, action_of, raw_into};
 
@@ -35,58 +36,106 @@ fn still(w: &rrl_sim::World) -> StepOutcome {
 }
 
 fn shape_error(py: Python<'_>, name: &str, expected: &[usize], got: &[usize]) -> PyErr {
-    let msg = format!("`{name}` must be a contiguous array of shape {expected:?}, got {got:?}");
+    let msg = format!("`{name}` must be an array of shape {expected:?}, got {got:?}");
     raise(py, Kind::ShapeMismatch, msg)
 }
 
-fn not_contiguous(py: Python<'_>, name: &str) -> PyErr {
-    let msg = format!("`{name}` must be a C-contiguous array (use np.ascontiguousarray)");
-    raise(py, Kind::ShapeMismatch, msg)
+/// A float32 `(n, width)` array from Python, of any memory order; anything else is
+/// `ShapeMismatch`.
+fn out_array<'py>(
+    py: Python<'py>,
+    name: &str,
+    out: &Bound<'py, PyAny>,
+    n: usize,
+    width: usize,
+) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    match out.cast::<PyArray2<f32>>() {
+        Ok(a) if a.shape() == [n, width] => Ok(a.clone()),
+        Ok(a) => Err(shape_error(py, name, &[n, width], a.shape())),
+        Err(_) => {
+            let msg = format!("`{name}` must be a float32 array of shape [{n}, {width}]");
+            Err(raise(py, Kind::ShapeMismatch, msg))
+        }
+    }
 }
 
-/// Writes `f(row, world index)` into the rows of a contiguous float32 `(n, width)` array.
+/// Fills `out`, a float32 `(n, width)` array, row `i` from `f(i, row)`: in place when
+/// it is C-contiguous, else through its logical indices (a Fortran-ordered or strided
+/// array's memory is not row after row).
 fn fill_rows(
     py: Python<'_>,
     name: &str,
-    out: &Bound<'_, PyArray2<f32>>,
+    out: &Bound<'_, PyAny>,
     n: usize,
     width: usize,
-    mut f: impl FnMut(usize, &mut [f32]),
+    mut f: impl FnMut(usize, &mut [f32]) -> PyResult<()>,
 ) -> PyResult<()> {
-    if out.shape() != [n, width] {
-        return Err(shape_error(py, name, &[n, width], out.shape()));
-    }
+    let out = out_array(py, name, out, n, width)?;
+    let contiguous = out.is_c_contiguous();
     let mut rw = out.try_readwrite()?;
-    let Ok(slice) = rw.as_slice_mut() else {
-        return Err(not_contiguous(py, name));
-    };
-    for (i, row) in slice.chunks_exact_mut(width).enumerate() {
-        f(i, row);
+    if contiguous && let Ok(slice) = rw.as_slice_mut() {
+        for (i, row) in slice.chunks_exact_mut(width).enumerate() {
+            f(i, row)?;
+        }
+        return Ok(());
+    }
+    let mut row = vec![0.0f32; width];
+    let mut view = rw.as_array_mut();
+    for i in 0..n {
+        f(i, &mut row)?;
+        for (dst, &src) in view.row_mut(i).iter_mut().zip(&row) {
+            *dst = src;
+        }
     }
     Ok(())
+}
+
+/// An empty `Vec` with room for `n`, or `TooLarge` naming `num_worlds`.
+fn room<T>(n: usize) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| sim_to_py(rrl_sim::SimError::TooLarge { what: "num_worlds" }))?;
+    Ok(v)
 }
 
 #[pymethods]
 impl PyVecWorld {
     #[new]
-    #[pyo3(signature = (num_worlds, arena=None, seed=0, **config))]
+    #[pyo3(
+        signature = (num_worlds, arena=None, seed=None, **config),
+        text_signature = "(num_worlds, arena=None, seed=0, **config)"
+    )]
     fn new(
         py: Python<'_>,
-        num_worlds: usize,
+        num_worlds: &Bound<'_, PyAny>,
         arena: Option<&Bound<'_, PyAny>>,
-        seed: u64,
+        seed: Option<&Bound<'_, PyAny>>,
         config: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let room = pyo3::types::PyString::new(py, "room");
-        let (arena, car, coding) = PyWorld::build(py, arena.unwrap_or(room.as_any()), config)?;
-        let inner = VecWorld::new(&arena, car, num_worlds, seed).py()?;
-        let outcomes = inner.worlds().iter().map(still).collect();
+        let bad = |name: &str, v: &Bound<'_, PyAny>, what: &str| {
+            let msg = format!("invalid `{name}`: {what}, got {v}");
+            raise(py, Kind::InvalidConfig, msg)
+        };
+        let n =
+            config::integer::<usize>(num_worlds).map_err(|w| bad("num_worlds", num_worlds, w))?;
+        let seed = match seed {
+            Some(s) => config::integer::<u64>(s).map_err(|w| bad("seed", s, w))?,
+            None => 0,
+        };
+        let room_name = pyo3::types::PyString::new(py, "room");
+        let arena = arena.unwrap_or(room_name.as_any());
+        let (arena, car, coding) = PyWorld::build(py, arena, config)?;
+        let (mut outcomes, mut actions, mut active) = (room(n)?, room(n)?, room(n)?);
+        let inner = VecWorld::new(&arena, car, n, seed).py()?;
+        outcomes.extend(inner.worlds().iter().map(still));
+        actions.resize(n, 0);
+        active.resize(n, true);
         Ok(Self {
             inner,
             coding,
             outcomes,
-            actions: vec![0; num_worlds],
-            active: vec![true; num_worlds],
+            actions,
+            active,
         })
     }
 
@@ -131,10 +180,13 @@ impl PyVecWorld {
     }
 
     /// Steps world `i` with `actions[i]`, only where `active[i]` (default: all), with
-    /// the GIL released. When `teacher` and `rewards` (float64, length N) are given,
-    /// writes each active world's R into `rewards` and 0 for the others. All actions
-    /// are checked first (`InvalidAction`): on error no world has moved.
-    #[pyo3(signature = (actions, active=None, teacher=None, rewards=None))]
+    /// the GIL released; first puts the worlds with `reset[i]` back at a start (as
+    /// `reset_world(i)`, for a vector env's autoreset). When `teacher` and `rewards`
+    /// (float64, length N) are given (both or neither), writes each active world's R
+    /// into `rewards` and 0 for the others. Every argument is checked first
+    /// (`ShapeMismatch`, `InvalidAction`, `InvalidConfig`): on error no world has
+    /// moved or been reset.
+    #[pyo3(signature = (actions, active=None, teacher=None, rewards=None, reset=None))]
     fn step(
         &mut self,
         py: Python<'_>,
@@ -142,14 +194,33 @@ impl PyVecWorld {
         active: Option<Vec<bool>>,
         teacher: Option<PyRef<'_, PyTeacher>>,
         rewards: Option<Bound<'_, PyArray1<f64>>>,
+        reset: Option<Vec<bool>>,
     ) -> PyResult<()> {
         let n = self.inner.len();
+        for (name, mask) in [("active", &active), ("reset", &reset)] {
+            if let Some(m) = mask.as_ref().filter(|m| m.len() != n) {
+                return Err(shape_error(py, name, &[n], &[m.len()]));
+            }
+        }
+        if teacher.is_some() != rewards.is_some() {
+            let msg = "`teacher` and `rewards` go together: give both or neither".to_string();
+            return Err(raise(py, Kind::InvalidConfig, msg));
+        }
+        if let Some(r) = rewards.as_ref().filter(|r| r.len() != n) {
+            return Err(shape_error(py, "rewards", &[n], r.shape()));
+        }
+        let mut rw = rewards.as_ref().map(|r| r.try_readwrite()).transpose()?;
         match active {
-            Some(a) if a.len() != n => return Err(shape_error(py, "active", &[n], &[a.len()])),
-            Some(a) => self.active = a,
+            Some(a) => self.active.copy_from_slice(&a),
             None => self.active.iter_mut().for_each(|a| *a = true),
         }
         self.read_actions(py, actions)?;
+        // Nothing below is refused for its arguments: the worlds move from here on.
+        for (i, _) in reset.iter().flatten().enumerate().filter(|(_, r)| **r) {
+            let w = &mut self.inner.worlds_mut()[i];
+            w.reset(None);
+            self.outcomes[i] = still(w);
+        }
         let (inner, acts, on, outcomes) = (
             &mut self.inner,
             &self.actions,
@@ -157,11 +228,7 @@ impl PyVecWorld {
             &mut self.outcomes,
         );
         py.detach(|| inner.step_active(acts, on, outcomes)).py()?;
-        if let (Some(t), Some(r)) = (teacher, rewards) {
-            if r.len() != n {
-                return Err(shape_error(py, "rewards", &[n], r.shape()));
-            }
-            let mut rw = r.try_readwrite()?;
+        if let (Some(t), Some(rw)) = (teacher, rw.as_mut()) {
             let mut view = rw.as_array_mut();
             for (i, o) in self.outcomes.iter().enumerate() {
                 view[i] = if self.active[i] {
@@ -174,31 +241,23 @@ impl PyVecWorld {
         Ok(())
     }
 
-    /// Codes every world's last reading into `out`, a contiguous float32 array of
-    /// shape `(N, n_inputs)` (no allocation).
-    fn encode(&self, py: Python<'_>, out: Bound<'_, PyArray2<f32>>) -> PyResult<()> {
-        let n_in = self.coding.n_inputs();
-        if out.shape() != [self.inner.len(), n_in] {
-            return Err(shape_error(
-                py,
-                "out",
-                &[self.inner.len(), n_in],
-                out.shape(),
-            ));
-        }
-        let mut rw = out.try_readwrite()?;
-        let Ok(slice) = rw.as_slice_mut() else {
-            return Err(not_contiguous(py, "out"));
-        };
-        self.inner.encode(&self.coding, slice).py()
+    /// Codes every world's last reading into `out`, a float32 array of shape
+    /// `(N, n_inputs)` (no allocation when it is C-contiguous; any memory order is
+    /// written in its logical order).
+    fn encode(&self, py: Python<'_>, out: &Bound<'_, PyAny>) -> PyResult<()> {
+        let (worlds, coding) = (self.inner.worlds(), &self.coding);
+        fill_rows(py, "out", out, worlds.len(), coding.n_inputs(), |i, row| {
+            coding.encode(&worlds[i].reading(), row).py()
+        })
     }
 
     /// Writes every world's raw reading (`bumper_front, bumper_rear`, five ranges in m)
-    /// into `out`, a contiguous float32 array of shape `(N, 7)`.
-    fn read_raw(&self, py: Python<'_>, out: Bound<'_, PyArray2<f32>>) -> PyResult<()> {
+    /// into `out`, a float32 array of shape `(N, 7)` (any memory order).
+    fn read_raw(&self, py: Python<'_>, out: &Bound<'_, PyAny>) -> PyResult<()> {
         let worlds = self.inner.worlds();
-        fill_rows(py, "out", &out, worlds.len(), N_RAW, |i, row| {
+        fill_rows(py, "out", out, worlds.len(), N_RAW, |i, row| {
             raw_into(&worlds[i].reading(), row);
+            Ok(())
         })
     }
 
