@@ -13,7 +13,7 @@ use rrl_core::{Network, NetworkConfig, checkpoint};
 use rrl_onboard::cli::{self, Args, Command};
 use rrl_onboard::controller::{Controller, Outcome};
 use rrl_onboard::lines::{self, Line};
-use rrl_onboard::protocol::{BANNER, FaultKind, MAX_LINE, PROTOCOL_VERSION, write_action};
+use rrl_onboard::protocol::{self, BANNER, FaultKind, MAX_LINE, PROTOCOL_VERSION, write_action};
 use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
 fn main() -> ExitCode {
@@ -139,9 +139,9 @@ fn run(args: &Args) -> Result<ExitCode> {
 
 /// `--checkpoint` if it exists, else `--init`, else a fresh paper network.
 fn load_network(args: &Args) -> Result<(Network, String)> {
+    // Only a regular file is read, its header first (see `checkpoint::load`).
     let read = |path: &Path| -> Result<Network> {
-        let bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-        checkpoint::decode(&bytes).with_context(|| format!("loading {}", path.display()))
+        checkpoint::load(path).with_context(|| format!("loading {}", path.display()))
     };
     if let Some(path) = args.checkpoint.as_deref().filter(|p| p.exists()) {
         return Ok((read(path)?, format!("checkpoint {}", path.display())));
@@ -200,6 +200,7 @@ fn serve(
         // a signal is not held up by a stalled line.
         let mut s = lock(session);
         let outcome = match read {
+            Line::TooLong if protocol::is_ignored(&line) => Outcome::Ignore,
             Line::TooLong => s.ctl.too_long(),
             _ => s.ctl.handle_line(&line),
         };

@@ -214,16 +214,25 @@ impl fmt::Display for Fault {
     }
 }
 
+/// Whether a line (or the first [`MAX_LINE`] bytes of a longer one) gets no answer:
+/// blank, or a comment (`#` after ASCII blanks), whatever bytes follow, UTF-8 or not.
+/// Decided on the bytes, so that a comment never draws a fault the robot would take
+/// for the answer to its next request.
+pub fn is_ignored(line: &[u8]) -> bool {
+    let line = line.trim_ascii();
+    line.is_empty() || line[0] == b'#'
+}
+
 /// Parse one request line (without its line ending; a trailing `\r` is ignored).
 /// Syntax only: `nan`, `inf` and negative ranges parse, and are faults for the
 /// controller to handle.
 pub fn parse(line: &[u8]) -> Result<Request, Fault> {
+    if is_ignored(line) {
+        return Ok(Request::Ignore);
+    }
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let text = core::str::from_utf8(line).map_err(|_| Fault::Encoding)?;
     let text = text.trim_ascii();
-    if text.is_empty() || text.starts_with('#') {
-        return Ok(Request::Ignore);
-    }
     let mut fields = text.split_ascii_whitespace();
     let got = text.split_ascii_whitespace().count();
     let command = |r: Request| match got {

@@ -115,3 +115,28 @@ fn without_a_checkpoint_nothing_is_saved_and_s_says_so() {
     assert_eq!(lines[2], "E save no --checkpoint given");
     assert_eq!(lines[3], "OK quit");
 }
+
+#[test]
+fn comment_lines_get_no_answer_whatever_their_bytes_and_length() {
+    // A `#` line that is not UTF-8 was answered with an encoding fault (and reset the
+    // traces), so firmware that pairs requests with answers fell out of step; so was a
+    // comment longer than a line may be.
+    let mut input = Vec::new();
+    input.extend_from_slice(b"# caf\xe9 latin-1\n");
+    input.extend_from_slice(b"  #\xff\xfe\n");
+    input.extend_from_slice(b"#");
+    input.extend_from_slice(&[b'x'; 300]);
+    input.extend_from_slice(b"\n\t# ok\r\n");
+    input.extend_from_slice(b"F 0 0 1 2 3 3 3 -\n");
+    input.extend_from_slice(b"\xe9 not a comment\n");
+    let out = run(&[], &input);
+    assert!(out.status.success(), "{out:?}");
+    let text = String::from_utf8(out.stdout).unwrap();
+    let answers: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(answers.len(), 2, "{text}");
+    assert!(
+        answers[0].starts_with("A ") && !answers[0].contains("fault"),
+        "{text}"
+    );
+    assert!(answers[1].contains("fault=encoding"), "{text}");
+}

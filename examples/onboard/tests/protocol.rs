@@ -43,6 +43,8 @@ fn good_lines_parse_to_requests() {
         (b"   \r", Request::Ignore),
         (b"# a comment", Request::Ignore),
         (b"  # F 0 0 1 2 3 4 5 -", Request::Ignore),
+        (b"# caf\xe9 (latin-1)", Request::Ignore),
+        (b"\t#\xff\xfe\r", Request::Ignore),
     ];
     for (line, expected) in table {
         let text = String::from_utf8_lossy(line);
