@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import os
+import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from rrl import cli, demo
+from rrl.runs import load
 
 
 def test_synthetic_demo_prints_a_curve(capsys: pytest.CaptureFixture[str]) -> None:
@@ -91,3 +96,112 @@ def test_run_with_a_preset_writes_it_into_the_resolved_config(
     assert saved["preset"] == "fast-predictor" and saved["network"]["mu"] == 0.05
     assert cli.main(["run", "collision", "--steps", "2", "--preset", "nope"]) == 1
     assert "unknown preset `nope`" in capsys.readouterr().err
+
+
+def test_two_runs_into_one_folder_do_not_replace_each_other(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The second `rrl run` replaced the first; with --no-plots the first's figures
+    # stayed beside the second's metrics.
+    out = str(tmp_path / "r")
+    base = ["run", "collision", "--steps", "60", "--out", out]
+    assert cli.main([*base, "--seed", "1"]) == 0
+    assert (tmp_path / "r" / "figures" / "paths.png").exists()
+    capsys.readouterr()
+    assert cli.main([*base, "--seed", "2", "--no-plots"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds a different run" in err and "--overwrite" in err
+    assert load(out).config.seed == 1
+    assert cli.main([*base, "--seed", "2", "--no-plots", "--overwrite"]) == 0
+    assert load(out).config.seed == 2 and not (tmp_path / "r" / "figures").exists()
+
+
+def test_default_folders_tell_presets_steps_and_settings_apart(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # runs/collision-seed0 was shared by `paper` and `fast-predictor`; a sweep with
+    # other --steps replaced the default sweep folder.
+    monkeypatch.chdir(tmp_path)
+    run = ["run", "collision", "--steps", "40", "--no-plots"]
+    assert cli.main(run) == 0
+    assert cli.main([*run, "--preset", "fast-predictor"]) == 0
+    assert cli.main([*run, "--set", "network.alpha=0.2"]) == 0
+    assert cli.main(["run", "collision", "--steps", "2000", "--no-plots"]) == 0
+    sweep = ["sweep", "collision", "--seeds", "1", "--workers", "1", "--quiet"]
+    assert cli.main([*sweep, "--steps", "30"]) == 0
+    assert cli.main([*sweep, "--steps", "40"]) == 0
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == [
+        "collision-fast-predictor-seed0-steps40",
+        "collision-paper-seed0",
+        "collision-paper-seed0-steps40",
+        "collision-paper-seed0-steps40-network.alpha=0.2",
+        "sweep-collision-paper-steps30",
+        "sweep-collision-paper-steps40",
+    ]
+
+
+def test_errors_of_the_file_system_are_one_line_not_a_traceback(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert cli.main(["run", "collision", "--steps", "20", "--out", "/dev/null/x"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("rrl: cannot write run folder /dev/null/x") and err.count("\n") == 1
+    (tmp_path / "half").mkdir()
+    (tmp_path / "half" / "config.json").write_text("{}")
+    assert cli.main(["plot", str(tmp_path / "half")]) == 1
+    assert "not a whole run" in capsys.readouterr().err
+
+
+def test_a_config_with_python_code_needs_allow_python(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "cli_teacher.py").write_text("def teach(a, r):\n    return 0.5\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    exp = tmp_path / "exp.toml"
+    exp.write_text('steps = 20\n[teacher]\npython = "cli_teacher:teach"\n')
+    out = str(tmp_path / "r")
+    assert cli.main(["run", str(exp), "--out", out, "--no-plots"]) == 1
+    assert "--allow-python" in capsys.readouterr().err
+    assert cli.main(["run", str(exp), "--out", out, "--no-plots", "--allow-python"]) == 0
+    assert set(load(out).metrics["reward"]) == {0.5}
+
+
+CTRL_C = """
+import sys
+from rrl import cli
+sys.exit(cli.main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="process groups and SIGINT")
+def test_ctrl_c_stops_a_sweep_keeps_its_runs_and_says_how_to_resume(tmp_path: Path) -> None:
+    # Ctrl-C printed a 22-line traceback, no word about resuming, and took ~10 s (this
+    # checks the behaviour, not the time).
+    out = tmp_path / "S"
+    args = ["sweep", "collision", "--seeds", "16", "--steps", "20000", "--workers", "2"]
+    args += ["--out", str(out), "--quiet"]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", CTRL_C, *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group: the signal a terminal sends
+    )
+    deadline = time.monotonic() + 300
+    while not list(out.glob("base/seed-*/manifest.json")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    m = re.fullmatch(r"rrl: interrupted: (\d+) of 16 runs done; resume: (.*)\n", err)
+    assert m, err
+    finished = sorted(out.glob("base/seed-*"))
+    assert int(m.group(1)) == len(finished) >= 1
+    for d in finished:
+        load(d)  # every folder in place is a whole run
+    assert m.group(2).split()[:2] == ["rrl", "sweep"] and str(out) in m.group(2)
+    stamps = {d: (d / "manifest.json").stat().st_mtime_ns for d in finished}
+    assert cli.main(args) == 0  # the command it printed
+    assert len(list(out.glob("base/seed-*/manifest.json"))) == 16
+    assert all((d / "manifest.json").stat().st_mtime_ns == t for d, t in stamps.items())

@@ -157,3 +157,37 @@ def test_presets_agree_with_network_config_and_paper_is_the_default() -> None:
 def test_an_unknown_preset_is_refused_by_name(make: Any) -> None:
     with pytest.raises(rrl.InvalidConfig, match="unknown preset `nope`; presets: paper, fast"):
         make()
+
+
+@pytest.mark.parametrize(
+    ("toml", "field"),
+    [
+        ("steps = true", "`steps`"),
+        ("steps = 300.0", "`steps`"),
+        ('seed = "3"', "`seed`"),
+        ("record_g = 1", "`record_g`"),
+        ("[network]\nalpha = true", "`network.alpha`"),
+        ('[network]\nalpha = "0.1"', "`network.alpha`"),
+        ("[network]\nneighborhood = 5.0", "`network.neighborhood`"),
+        ("[network]\nalpha = 1e-50", "`alpha`: too small"),
+        ("[car]\nspeed = false", "`car.speed`"),
+        ('[teacher]\npython = "os; import this"', "`teacher.python`"),
+    ],
+)
+def test_values_of_the_wrong_type_are_refused_not_coerced(
+    tmp_path: Path, toml: str, field: str
+) -> None:
+    # `steps = true` ran one step, `alpha = true` became 1.0, `alpha = 1e-50` 0.
+    exp = tmp_path / "exp.toml"
+    exp.write_text(toml + "\n")
+    with pytest.raises(rrl.InvalidConfig, match=field):
+        load_config(exp)
+
+
+def test_numpy_numbers_are_plain_values_in_configs_and_overrides() -> None:
+    import numpy as np
+
+    cfg = load_config({"steps": np.int64(30)}, network__alpha=np.float64(0.2), seed=np.uint8(3))
+    assert (cfg.steps, cfg.network.alpha, cfg.seed) == (30, 0.2, 3)
+    with pytest.raises(rrl.InvalidConfig, match="not a number"):
+        load_config({"steps": object()})

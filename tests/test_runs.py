@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import rrl
+from rrl import run_folder
 from rrl.runs import COLUMNS, load
 
 
@@ -137,3 +141,180 @@ def test_with_the_fast_predictor_preset_learning_beats_a_random_policy_on_8_of_1
     random_rate = random_policy_hit_rate(range(10))
     learned = learned_hit_rates(range(10), preset="fast-predictor")
     assert sum(h <= 0.5 * random_rate for h in learned) >= 8, (random_rate, learned)
+
+
+def _files(folder: Path) -> set[str]:
+    return {p.name for p in folder.iterdir()}
+
+
+def test_a_run_folder_is_written_whole_with_a_manifest_of_every_file(tmp_path: Path) -> None:
+    r = rrl.run("collision", seed=1, steps=60)
+    out = r.save(tmp_path / "run")
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["config_sha256"] == run_folder.config_hash(r.config.to_dict())
+    for name in ("config.json", "metrics.parquet", "network.rrl", "network.npz", "summary.json"):
+        data = (out / name).read_bytes()
+        entry = manifest["files"][name]
+        assert entry["bytes"] == len(data)
+        assert entry["sha256"] == hashlib.sha256(data).hexdigest()
+    assert _files(tmp_path) == {"run"}, "a temporary folder was left beside the run"
+
+
+def test_a_different_run_is_not_saved_over_another_unless_asked(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    first = rrl.run("collision", seed=1, steps=60, record_g=True)
+    first.save(out, extra=lambda d: (d / "figures").mkdir())
+    second = rrl.run("collision", seed=2, steps=60)
+    with pytest.raises(rrl.RunExists, match=r"holds a different run.*overwrite"):
+        second.save(out)
+    assert load(out).config.seed == 1 and (out / "g.npy").exists()
+    first.save(out)  # the same run again: replaced, nothing lost
+    second.save(out, overwrite=True)
+    back = load(out)
+    assert back.config.seed == 2 and back.metrics.equals(second.metrics)
+    # Every file of the old run went with it: its G and its figures.
+    assert back.g is None and not (out / "g.npy").exists() and not (out / "figures").exists()
+
+
+def test_a_run_saved_without_g_over_one_with_it_loads_no_g(tmp_path: Path) -> None:
+    # g.npy of the earlier run stayed and was loaded as this run's.
+    out = tmp_path / "run"
+    rrl.run("collision", seed=3, steps=40, record_g=True).save(out)
+    rrl.run("collision", seed=3, steps=40).save(out, overwrite=True)
+    assert load(out).g is None and "g.npy" not in _files(out)
+
+
+def test_files_that_are_not_a_runs_are_never_replaced(tmp_path: Path) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    r = rrl.run("collision", seed=1, steps=30)
+    for overwrite in (False, True):
+        with pytest.raises(rrl.RunExists, match=r"not a run's.*notes\.txt"):
+            r.save(tmp_path, overwrite=overwrite)
+    assert (tmp_path / "notes.txt").read_text() == "mine"
+    with pytest.raises(rrl.FileError, match="cannot write run folder"):
+        r.save("/dev/null/run")
+
+
+def _rewrite_manifest(folder: Path) -> None:
+    """Make the manifest agree with the files again (a damage the checksums miss)."""
+    m = json.loads((folder / "manifest.json").read_text())
+    for name in m["files"]:
+        data = (folder / name).read_bytes()
+        m["files"][name] = {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+    (folder / "manifest.json").write_text(json.dumps(m))
+
+
+def _truncate(f: Path) -> None:
+    f.write_bytes(f.read_bytes()[:100])
+
+
+def _foreign_columns(folder: Path) -> None:
+    m = pd.read_parquet(folder / "metrics.parquet")
+    m["from_elsewhere"] = 1.0
+    m.to_parquet(folder / "metrics.parquet")
+    _rewrite_manifest(folder)
+
+
+def _other_network(folder: Path) -> None:
+    rrl.Network(n_inputs=22, n_features=100).save(folder / "network.rrl")
+    _rewrite_manifest(folder)
+
+
+def _fewer_rows(folder: Path) -> None:
+    m = pd.read_parquet(folder / "metrics.parquet")
+    m.head(10).to_parquet(folder / "metrics.parquet", index=False)
+    _rewrite_manifest(folder)
+
+
+DAMAGE = {
+    "no summary.json": (lambda d: (d / "summary.json").unlink(), "summary.json is missing"),
+    "no manifest": (lambda d: (d / "manifest.json").unlink(), "not a whole run"),
+    "truncated metrics": (lambda d: _truncate(d / "metrics.parquet"), "metrics.parquet has"),
+    "changed network": (
+        lambda d: (d / "network.rrl").write_bytes(rrl.Network(seed=9).to_bytes()),
+        "network.rrl changed",
+    ),
+    "edited config": (
+        lambda d: (d / "config.json").write_text(
+            (d / "config.json").read_text().replace('"seed": 4', '"seed": 5')
+        ),
+        "config.json changed",
+    ),
+    "bad manifest": (lambda d: (d / "manifest.json").write_text("{"), "manifest.json is not"),
+    "foreign columns": (_foreign_columns, "other columns.*from_elsewhere"),
+    "a network of another size": (_other_network, "not the network of config.json.*n_features"),
+    "fewer rows": (_fewer_rows, "10 rows"),
+    "metrics that do not read": (
+        lambda d: ((d / "metrics.parquet").write_bytes(b"PAR1 junk"), _rewrite_manifest(d)),
+        "metrics.parquet does not read",
+    ),
+}
+
+
+@pytest.mark.parametrize("damage", list(DAMAGE))
+def test_damaged_run_folders_are_refused_naming_the_folder(tmp_path: Path, damage: str) -> None:
+    # They raised FileNotFoundError, pyarrow's ArrowInvalid or JSONDecodeError, or
+    # loaded: a folder without summary.json, metrics with foreign columns, a network
+    # of another size than the config.
+    out = rrl.run("collision", seed=4, steps=50).save(tmp_path / "run")
+    mangle, match = DAMAGE[damage]
+    mangle(out)
+    with pytest.raises(rrl.InvalidRun, match=match) as e:
+        load(out)
+    assert str(out) in str(e.value)
+    if damage != "a network of another size":  # read_metrics does not read the network
+        with pytest.raises(rrl.InvalidRun):
+            rrl.runs.read_metrics(out)
+
+
+MARKER_TEACHER = """
+import pathlib
+pathlib.Path(__file__).with_name("imported").write_text("side effect")
+def teach(action, reading):
+    return -1.0 if reading.hit else 0.8
+"""
+
+
+def test_a_config_naming_python_code_imports_none_unless_allowed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # `[teacher] python = "mod:fn"` imported the module (its side effects ran) before
+    # anything was checked.
+    (tmp_path / "marked_teacher.py").write_text(MARKER_TEACHER)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    config = tmp_path / "exp.toml"
+    config.write_text('steps = 30\n[teacher]\npython = "marked_teacher:teach"\n')
+    cfg = rrl.load_config(config)
+    assert cfg.teacher.python == "marked_teacher:teach"
+    with pytest.raises(rrl.InvalidConfig, match="allow_python"):
+        rrl.run(config)
+    with pytest.raises(rrl.InvalidConfig, match="allow_python"):
+        rrl.sweep(config, seeds=1, out=tmp_path / "sw", progress=False)
+    assert not (tmp_path / "imported").exists(), "the config's module was imported"
+    r = rrl.run(config, allow_python=True)
+    assert (tmp_path / "imported").exists() and len(r.metrics) == 30
+    r.save(tmp_path / "run")
+    (tmp_path / "imported").unlink()
+    assert load(tmp_path / "run").config.teacher.python == "marked_teacher:teach"
+    assert not (tmp_path / "imported").exists(), "loading a run imported its teacher"
+
+
+@pytest.mark.parametrize("value", [np.float32(0.8), np.float64(0.8), 1, np.int64(0)])
+def test_a_python_teacher_may_return_any_real_number(value: object) -> None:
+    # np.float32(0.8) was refused ("expected a finite float").
+    def teach(action: int, reading: rrl.Reading) -> object:
+        return -1.0 if reading.hit else value
+
+    m = rrl.run("collision", seed=3, steps=40, teacher=teach).metrics  # type: ignore[arg-type]
+    assert set(m["reward"]) <= {-1.0, float(str(np.float32(value)))}  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("value", "match"),
+    [(1e7, "at most 1e6"), (True, "a number"), ("0.8", "a number"), (float("nan"), "finite")],
+)
+def test_a_python_teacher_returning_what_the_network_refuses_is_named(
+    value: object, match: str
+) -> None:
+    with pytest.raises(rrl.InvalidInput, match=f"step 0.*{match}"):
+        rrl.run("collision", steps=20, teacher=lambda a, r: value)  # type: ignore[arg-type,return-value]

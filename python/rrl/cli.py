@@ -4,18 +4,24 @@ Every command prints what it wrote; ``rrl COMMAND --help`` explains its options.
 Configs are the TOML files of ``experiments/`` (or a shipped name: ``collision``,
 ``exploration``, ``policies``, ``staged``); ``--set section.field=value`` overrides
 any field, e.g. ``--set network.alpha=0.2 --set arena.name=lab``.
+
+No command replaces a run silently: the default folders are named for what
+distinguishes runs (experiment, preset, seed, steps when not the file's, ``--set``
+values), and writing over a folder that holds a different run needs ``--overwrite``.
+Errors print one line, ``rrl: ...``, and exit 1; Ctrl-C exits 130.
 """
 
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from . import __version__
-from .errors import RrlError
+from .errors import InvalidRun, RrlError, SweepInterrupted
 
 EPILOG = """examples:
   rrl demo                                     learn collision avoidance in `room`, write figures
@@ -44,6 +50,12 @@ def _add_config(p: argparse.ArgumentParser) -> None:
         help="network parameters to start from: paper (default) or fast-predictor "
         "(rrl.PRESETS); --set network.* still wins",
     )
+    p.add_argument(
+        "--allow-python",
+        action="store_true",
+        help="let the config's teacher.python import and run its Python code "
+        "(refused otherwise: a config file must not run code you did not allow)",
+    )
 
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
@@ -55,30 +67,58 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
     return overrides
 
 
+def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> str:
+    """A default folder: ``<stem>-<preset>[-seed<n>][-steps<n>][-<sets>]``, with the
+    steps only when they are not the experiment file's own."""
+    from .experiment import load_config
+
+    parts = [stem, cfg.preset]
+    if seed:
+        parts.append(f"seed{cfg.seed}")
+    if args.steps is not None and args.steps != load_config(args.config).steps:
+        parts.append(f"steps{cfg.steps}")
+    if args.sets:
+        parts.append(",".join(s.replace(" ", "") for s in args.sets))
+    return "-".join(parts).replace("/", "_").replace("\\", "_")
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from .runs import run, summarize
 
-    r = run(args.config, seed=args.seed, steps=args.steps, **_overrides(args))
-    out = Path(args.out or f"runs/{r.config.name}-seed{r.config.seed}")
-    r.save(out)
+    r = run(
+        args.config,
+        seed=args.seed,
+        steps=args.steps,
+        allow_python=args.allow_python,
+        **_overrides(args),
+    )
+    out = Path(args.out or Path("runs") / _folder_name(r.config.name, r.config, args, True))
     s = summarize(r.metrics)
     print(
         f"{r.config.name}: {len(r.metrics)} steps in {r.wall_time * 1e3:.0f} ms; "
         f"mean reward {s['mean_reward']:+.3f}, last 200 steps {s['final_reward']:+.3f}, "
         f"hit rate last 200 {s['final_hit_rate']:.1%}"
     )
-    if not args.no_plots:
-        _plot_run(out, gif=args.gif)
+
+    def figures(folder: Path) -> None:
+        _draw(r, folder, gif=args.gif)
+
+    r.save(out, overwrite=args.overwrite, extra=None if args.no_plots else figures)
     print(f"wrote {out}")
     return 0
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .experiment import load_config
     from .sweep import parse_grid, sweep
 
     overrides = _overrides(args)
     grid = parse_grid(args.grid) if args.grid else None
-    out = Path(args.out or f"runs/sweep-{Path(args.config).stem}")
+    if args.out is None:
+        cfg = load_config(args.config, steps=args.steps, **overrides)
+        out = Path("runs") / _folder_name(f"sweep-{Path(args.config).stem}", cfg, args, False)
+    else:
+        out = Path(args.out)
     frame = sweep(
         args.config,
         seeds=args.seeds,
@@ -88,6 +128,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         backend=args.backend,
         ray_address=args.ray_address,
         progress=not args.quiet,
+        allow_python=args.allow_python,
         steps=args.steps,
         **overrides,
     )
@@ -97,23 +138,27 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot_run(path: Path, gif: bool = False) -> list[Path]:
+def _draw(r: Any, folder: Path, gif: bool = False) -> list[Path]:
+    """The figures of run ``r`` into ``folder/figures``."""
     from . import plots
-    from .runs import load
 
-    r = load(path)
-    world = r.world()
-    arena = world.arena
+    arena = r.world().arena
     written = plots.save_all(
         r.metrics,
         r.network.state(),
         arena.obstacles(),
         arena.bounds,
-        path / "figures",
+        folder / "figures",
         g_history=r.g,
         gif=gif,
     )
     return list(written.values())
+
+
+def _plot_run(path: Path, gif: bool = False) -> list[Path]:
+    from .runs import load
+
+    return _draw(load(path), path, gif=gif)
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
@@ -121,10 +166,14 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from .sweep import load_metrics
 
     path = Path(args.path)
-    if (path / "config.json").exists():
+
+    def skip(folder: Path, e: InvalidRun) -> None:
+        print(f"rrl: skipped {folder}: {e}", file=sys.stderr)
+
+    if (path / "config.json").exists() or (path / "manifest.json").exists():
         written = _plot_run(path, gif=args.gif)
     else:
-        metrics = load_metrics(path)
+        metrics = load_metrics(path, on_damaged=skip)
         out = Path(args.out or path / "figures")
         out.mkdir(parents=True, exist_ok=True)
         fig_path = out / "reinforcement.png"
@@ -165,7 +214,20 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         return 0
     from .demo import sim_demo
 
-    sim_demo(steps=args.steps, seed=args.seed, block=args.block, out=Path(args.out))
+    out = args.out
+    if out is None:
+        out = (
+            "runs/demo"
+            if (args.steps, args.seed) == (2000, 0)
+            else (f"runs/demo-seed{args.seed}-steps{args.steps}")
+        )
+    sim_demo(
+        steps=args.steps,
+        seed=args.seed,
+        block=args.block,
+        out=Path(out),
+        overwrite=args.overwrite,
+    )
     return 0
 
 
@@ -186,7 +248,15 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run one experiment and save its run directory")
     _add_config(r)
     r.add_argument("--seed", type=int, help="seed (overrides the config)")
-    r.add_argument("--out", help="run directory (default runs/<name>-seed<seed>)")
+    r.add_argument(
+        "--out",
+        help="run directory (default runs/<name>-<preset>-seed<seed>[-steps<n>][-<sets>])",
+    )
+    r.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the run in --out if it holds a different one (all its files go)",
+    )
     r.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     r.add_argument("--gif", action="store_true", help="also write an animated GIF of the car")
     r.set_defaults(func=_cmd_run)
@@ -200,7 +270,9 @@ def parser() -> argparse.ArgumentParser:
         metavar="SECTION.FIELD=V1,V2,...",
         help="a grid axis (repeatable); default: the config's [grid] table",
     )
-    s.add_argument("--out", help="sweep folder (default runs/sweep-<config>)")
+    s.add_argument(
+        "--out", help="sweep folder (default runs/sweep-<config>-<preset>[-steps<n>][-<sets>])"
+    )
     s.add_argument("--workers", type=int, help="processes (default: every core)")
     s.add_argument("--backend", choices=("process", "ray"), default="process")
     s.add_argument("--ray-address", help="Ray cluster address (default: a local Ray)")
@@ -241,7 +313,8 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--steps", type=int, default=2000, help="control steps (default 2000)")
     d.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     d.add_argument("--block", type=int, default=100, help="steps per curve point (default 100)")
-    d.add_argument("--out", default="runs/demo", help="run directory (default runs/demo)")
+    d.add_argument("--out", help="run directory (default runs/demo, or runs/demo-seed<s>-steps<n>)")
+    d.add_argument("--overwrite", action="store_true", help="replace a different run in the folder")
     d.add_argument("--synthetic", action="store_true", help="the simulator-free demo")
     d.set_defaults(func=_cmd_demo)
     return p
@@ -257,7 +330,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
     try:
         code: int = args.func(args)
-    except RrlError as e:
+    except SweepInterrupted as e:
+        again = shlex.join(["rrl", *(sys.argv[1:] if argv is None else argv)])
+        print(
+            f"rrl: interrupted: {e.done} of {e.total} runs done; resume: {again}", file=sys.stderr
+        )
+        return 130
+    except KeyboardInterrupt:
+        print("rrl: interrupted", file=sys.stderr)
+        return 130
+    except (RrlError, OSError) as e:
         print(f"rrl: {e}", file=sys.stderr)
         return 1
     return code

@@ -108,10 +108,17 @@ def main(steps: int = 2000, seed: int = 0, block: int = 100) -> DemoResult:
     return result
 
 
-def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | None = None) -> Path:
+def sim_demo(
+    steps: int = 2000,
+    seed: int = 0,
+    block: int = 100,
+    out: Path | None = None,
+    overwrite: bool = False,
+) -> Path:
     """The main demo: collision avoidance (policy 3B) in the simulated room of the
     paper's Figure 8. Prints the learning curve and the hit rate, writes the run
-    directory with its figures, and returns its path."""
+    directory with its figures (refusing to replace a different run unless
+    ``overwrite``), and returns its path."""
     from .runs import run
 
     r = run("collision", seed=seed, steps=steps)
@@ -127,13 +134,18 @@ def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | Non
             f"{start:5d}-{start + block - 1:5d}  {reward:+.3f} {r_int:+.3f}  "
             f"{int(part['hit'].sum()):3d}  {bar}"
         )
-    path = r.save(out or Path("runs/demo"))
-    try:
-        from . import plots
 
-        arena = r.world().arena
-        plots.save_all(m, r.network.state(), arena.obstacles(), arena.bounds, path / "figures")
-    except ImportError as e:  # matplotlib missing
-        print(f"(no figures: {e})")
+    def figures(folder: Path) -> None:
+        try:
+            from . import plots
+
+            arena = r.world().arena
+            plots.save_all(
+                m, r.network.state(), arena.obstacles(), arena.bounds, folder / "figures"
+            )
+        except ImportError as e:  # matplotlib missing
+            print(f"(no figures: {e})")
+
+    path = r.save(out or Path("runs/demo"), overwrite=overwrite, extra=figures)
     print(f"wrote {path} (config.json, metrics.parquet, network.npz, figures/)")
     return path

@@ -1,6 +1,7 @@
 """The exceptions rrl raises. Every one is an :class:`RrlError`; where Python has a
 fitting built-in (``ValueError``, ``ArithmeticError``) the class subclasses it too, so
-``except ValueError`` keeps working."""
+``except ValueError`` keeps working. The one exception is :class:`SweepInterrupted`, a
+``KeyboardInterrupt`` (Ctrl-C), which ``except Exception`` must not swallow."""
 
 from __future__ import annotations
 
@@ -12,11 +13,14 @@ __all__ = [
     "InvalidArena",
     "InvalidConfig",
     "InvalidInput",
+    "InvalidRun",
     "InvalidState",
     "MissingDependency",
     "NumericalError",
     "RrlError",
+    "RunExists",
     "ShapeMismatch",
+    "SweepInterrupted",
     "TooLarge",
 ]
 
@@ -77,3 +81,27 @@ class FileError(RrlError, OSError):
 class MissingDependency(RrlError, ImportError):
     """An optional package a feature needs is not installed (Ray for ``--backend ray``,
     stable-baselines3 and torch for the deep baselines); the message says what to install."""
+
+
+class InvalidRun(RrlError, ValueError):
+    """A run folder that is not a whole run: half-written, damaged (a file missing,
+    truncated or changed since its manifest was written), or holding another run's files
+    (metrics of other columns, a network of another size than its config). The message
+    names the folder and what is wrong."""
+
+
+class RunExists(RrlError, FileExistsError):
+    """Writing a run would replace something else: a folder holding a different run
+    (another config), or files that are not a run's. Pass ``overwrite=True``
+    (``--overwrite``) to replace a different run; other files are never removed."""
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by Ctrl-C: every finished run is kept, and running the sweep
+    again does the rest. ``done`` and ``total`` count its runs, ``out`` is its folder."""
+
+    def __init__(self, done: int, total: int, out: str) -> None:
+        super().__init__(f"{done} of {total} runs done in {out}")
+        self.done = done
+        self.total = total
+        self.out = out

@@ -174,7 +174,7 @@ def parse_value(text: str) -> Any:
 def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
     """Set ``section.field`` (or ``field``) keys into a config dict. Values are taken as
     they are (command-line text is parsed once, by :func:`parse_sets`)."""
-    out: dict[str, Any] = json.loads(json.dumps(data))
+    out: dict[str, Any] = json.loads(json.dumps(data, default=_plain_value))
     if "preset" in overrides:  # first, so that network.* overrides win over it
         out = switch_preset(out, overrides["preset"])
     for key, value in overrides.items():
@@ -187,6 +187,17 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[
         else:
             out[section] = value
     return out
+
+
+def _plain_value(v: Any) -> Any:
+    """A numpy value as the Python one it holds (config values are plain data)."""
+    import numpy as np
+
+    if isinstance(v, np.generic | np.ndarray):
+        return v.tolist()
+    raise InvalidConfig(
+        f"config value {v!r} is a {type(v).__name__}, not a number, string, bool, list or table"
+    )
 
 
 def parse_sets(sets: Sequence[str]) -> dict[str, Any]:

@@ -1,7 +1,9 @@
 """The tables of an experiment file: ``[arena]``, ``[car]``, ``[network]``, ``[teacher]``.
 
-Each is a strict pydantic model (unknown keys are errors, instances are frozen) whose
-fields carry their unit and default; the defaults are the paper's. The whole
+Each is a strict pydantic model (unknown keys are errors, instances are frozen, and
+values are not coerced: ``steps = true`` or ``alpha = "0.1"`` is refused, not read as
+1 or 0.1; numpy scalars count as the Python numbers they hold) whose fields carry their
+unit and default; the defaults are the paper's. The whole
 experiment, which holds one of each, is :class:`rrl.experiment.ExperimentConfig`.
 """
 
@@ -10,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 from typing import TYPE_CHECKING, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator, model_validator
 
 from . import _rrl
 from .config import NetworkConfig
@@ -26,7 +28,22 @@ __all__ = [
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plain_numbers(cls, data: Any) -> Any:
+        # A numpy scalar (np.int64 from a grid, np.float32) is the number it holds;
+        # strict mode would refuse it. Bools stay bools, and are refused as numbers.
+        if isinstance(data, dict):
+            return {k: _plain(v) for k, v in data.items()}
+        return data
+
+
+def _plain(v: Any) -> Any:
+    import numpy as np
+
+    return v.item() if isinstance(v, np.generic) and not isinstance(v, np.bool_) else v
 
 
 class ArenaSpec(_Strict):
@@ -139,7 +156,19 @@ class TeacherSpec(_Strict):
     """A schedule of teachers (staged learning)."""
     python: str | None = None
     """``module:function`` of a Python callable ``f(action, reading) -> float``. Opt-in
-    and slower: the loop then runs in Python, one call per step."""
+    and slower: the loop then runs in Python, one call per step. Importing it runs code,
+    so :func:`rrl.run` refuses it unless called with ``allow_python=True``
+    (``--allow-python``); loading the config imports nothing."""
+
+    @field_validator("python")
+    @classmethod
+    def _module_function(cls, spec: str | None) -> str | None:
+        if spec is None:
+            return None
+        module, _, name = spec.partition(":")
+        if not (name.isidentifier() and all(p.isidentifier() for p in module.split("."))):
+            raise ValueError(f"must be `module:function` (dotted module), got {spec!r}")
+        return spec
 
     @model_validator(mode="after")
     def _at_most_one(self) -> TeacherSpec:

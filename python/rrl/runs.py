@@ -9,14 +9,22 @@ which reads the same way and is about ten times slower.
 A run directory holds the resolved config (``config.json``), the metrics
 (``metrics.parquet``), the trained network as a checkpoint (``network.rrl``: state and
 generator, so a loaded run continues exactly) and as numpy arrays (``network.npz``),
-figures, and ``summary.json``, written last; :func:`load` brings a run back.
+``g.npy`` with ``record_g``, ``summary.json``, figures, and ``manifest.json``: the
+config's hash and every file's size and checksum. It is written whole or not at all and
+never replaces a different run unless asked (:mod:`rrl.run_folder`); :func:`load`
+checks it against its manifest and its config before it brings the run back.
+
+A config's ``teacher.python`` names code to import and run; nothing is imported unless
+the caller allows it (``allow_python=True``, ``--allow-python``), so that a config file
+from someone else runs no code of theirs.
 """
 
 from __future__ import annotations
 
 import importlib
+import io
 import json
-import os
+import numbers
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -27,11 +35,11 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from . import _rrl
-from .errors import InvalidConfig, RrlError
+from . import _rrl, run_folder
+from .errors import InvalidConfig, InvalidInput, InvalidRun, RrlError
 from .experiment import ExperimentConfig, load_config
 
-__all__ = ["Run", "load", "run"]
+__all__ = ["Run", "load", "read_metrics", "run"]
 
 SONAR_COLUMNS = ("sonar_left", "sonar_forward", "sonar_right", "sonar_up", "sonar_rear")
 COLUMNS = (
@@ -74,23 +82,34 @@ class Run:
     wall_time: float = 0.0
     """Seconds the loop took."""
 
-    def save(self, path: str | Path) -> Path:
-        """Write the run directory; returns its path."""
-        out = Path(path)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "config.json").write_text(self.config.to_json() + "\n")
-        self.metrics.to_parquet(out / "metrics.parquet", index=False)
-        self.network.save(out / "network.rrl")  # checkpoint: state and generator
-        state: dict[str, Any] = self.network.state()
-        np.savez_compressed(out / "network.npz", allow_pickle=False, **state)  # for numpy
-        if self.g is not None:
-            np.save(out / "g.npy", self.g, allow_pickle=False)
-        # summary.json marks a finished run (sweeps resume on it): written last, atomically.
-        summary = {"wall_time": self.wall_time, **summarize(self.metrics)}
-        tmp = out / ".summary.json.tmp"
-        tmp.write_text(json.dumps(summary, indent=2) + "\n")
-        os.replace(tmp, out / "summary.json")
-        return out
+    def save(
+        self,
+        path: str | Path,
+        *,
+        overwrite: bool = False,
+        extra: Callable[[Path], None] | None = None,
+    ) -> Path:
+        """Write the run directory, whole or not at all; returns its path. A folder
+        that holds a different run (another config) is replaced only with
+        ``overwrite=True``, and then entirely; one holding files that are not a run's
+        never (:class:`rrl.RunExists`). ``extra(folder)`` may add what is drawn from
+        the run (``figures/``) before the folder is put in place."""
+
+        def fill(out: Path) -> None:
+            (out / "config.json").write_text(self.config.to_json() + "\n")
+            self.metrics.to_parquet(out / "metrics.parquet", index=False)
+            self.network.save(out / "network.rrl")  # checkpoint: state and generator
+            state: dict[str, Any] = self.network.state()
+            np.savez_compressed(out / "network.npz", allow_pickle=False, **state)
+            if self.g is not None:
+                np.save(out / "g.npy", self.g, allow_pickle=False)
+            (out / "summary.json").write_text(json.dumps(self.summary(), indent=2) + "\n")
+
+        return run_folder.write(path, self.config.to_dict(), fill, overwrite=overwrite, extra=extra)
+
+    def summary(self) -> dict[str, float]:
+        """What ``summary.json`` holds: the loop's wall time and :func:`summarize`."""
+        return {"wall_time": self.wall_time, **summarize(self.metrics)}
 
     def world(self) -> _rrl.World:
         """A fresh world of this run's arena and car (for drawing)."""
@@ -119,18 +138,27 @@ def run(
     seed: int | None = None,
     steps: int | None = None,
     teacher: PythonTeacher | None = None,
+    allow_python: bool = False,
     **overrides: Any,
 ) -> Run:
     """Run one experiment. ``config``: a TOML path, a dict or a config (default: the
     paper's collision avoidance in ``room``). Keyword overrides win over the file:
     ``seed``, ``steps``, and ``section__field=value`` (``network__alpha=0.2``).
-    ``teacher``: a Python callable ``f(action, reading) -> float`` (the slow path)."""
+    ``teacher``: a Python callable ``f(action, reading) -> float`` (the slow path).
+    ``allow_python``: import the config's ``teacher.python`` (refused otherwise: a
+    config file must not run code its reader did not allow)."""
     cfg = load_config(config, seed=seed, steps=steps, **overrides)
     if teacher is not None and cfg.teacher.stages is not None:
         raise InvalidConfig("a Python teacher cannot be combined with teacher.stages")
-    python_teacher = teacher or _import_teacher(cfg.teacher.python)
+    if teacher is None and cfg.teacher.python is not None and not allow_python:
+        raise InvalidConfig(
+            f"teacher.python = {cfg.teacher.python!r} imports and runs Python code; "
+            "pass allow_python=True (--allow-python) if you trust this config"
+        )
     world = _rrl.World(cfg.arena_spec(), seed=world_seed(cfg.seed), **cfg.car.keywords())
     net = _rrl.Network(seed=cfg.seed, **cfg.network_keywords())
+    # Imported last, once everything else is checked and built.
+    python_teacher = teacher or _import_teacher(cfg.teacher.python)
     t0 = time.perf_counter()
     if python_teacher is None:
         log = _rrl.run_loop(
@@ -199,12 +227,7 @@ def _python_loop(
         action = net.step(x, reward)
         report = net.last_step()
         out = world.step(action)
-        r = teacher(action, out.reading)
-        if not isinstance(r, (int, float)) or not np.isfinite(r):
-            raise RrlError(
-                f"the Python teacher returned {r!r} at step {t}; expected a finite float"
-            )
-        reward = float(r)
+        reward = _teacher_reward(teacher(action, out.reading), t)
         px, py, heading = out.pose
         for k, v in (
             ("reward", reward),
@@ -227,18 +250,81 @@ def _python_loop(
     return log
 
 
+def _teacher_reward(r: object, t: int) -> float:
+    """A Python teacher's R: any real number (numpy's too), finite and within the
+    network's bound; anything else is refused naming the step."""
+    bound = 1e6  # rrl_core::MAX_REWARD: the network refuses larger rewards
+    if isinstance(r, bool | np.bool_) or not isinstance(r, numbers.Real):
+        raise InvalidInput(f"the Python teacher returned {r!r} at step {t}; expected a number")
+    value = float(r)
+    if not np.isfinite(value) or abs(value) > bound:
+        raise InvalidInput(
+            f"the Python teacher returned {r!r} at step {t}; expected a finite number "
+            "of magnitude at most 1e6"
+        )
+    return value
+
+
 def load(path: str | Path) -> Run:
-    """Bring a saved run back: config, metrics and the trained network."""
-    p = Path(path)
-    if not (p / "config.json").exists():
-        raise RrlError(f"{p} is not a run directory (no config.json)")
-    cfg = load_config(json.loads((p / "config.json").read_text()))
-    metrics = pd.read_parquet(p / "metrics.parquet")
-    net = _rrl.Network.load(p / "network.rrl")
-    g_path = p / "g.npy"
-    g = np.load(g_path, allow_pickle=False) if g_path.exists() else None
-    summary_path = p / "summary.json"
-    wall = (
-        json.loads(summary_path.read_text()).get("wall_time", 0.0) if summary_path.exists() else 0.0
-    )
-    return Run(cfg, metrics, net, g, float(wall))
+    """Bring a saved run back: config, metrics and the trained network, each checked
+    against the manifest and the config (:class:`rrl.InvalidRun` names the folder and
+    what is wrong). No code is imported (``teacher.python`` stays a name)."""
+    v = run_folder.verify(path)
+    cfg = _config_of(v)
+    metrics = _metrics_of(v, cfg)
+    try:
+        net = _rrl.Network.from_bytes(v.files["network.rrl"])
+    except RrlError as e:
+        raise InvalidRun(f"{v.path}: network.rrl: {e}") from None
+    expected = _rrl.validate_config(**cfg.network_keywords())
+    if net.config != expected:
+        diff = sorted(k for k in expected if net.config.get(k) != expected[k])
+        raise InvalidRun(
+            f"{v.path}: network.rrl is not the network of config.json (differs in "
+            f"{', '.join(diff)})"
+        )
+    g = None
+    if "g.npy" in v.files:
+        try:
+            g = np.load(io.BytesIO(v.files["g.npy"]), allow_pickle=False)
+        except ValueError as e:
+            raise InvalidRun(f"{v.path}: g.npy: {e}") from None
+        shape = (cfg.steps, net.n_features)
+        if g.shape != shape or g.dtype != np.float32:
+            raise InvalidRun(f"{v.path}: g.npy is {g.dtype} {g.shape}, expected float32 {shape}")
+    elif cfg.record_g:
+        raise InvalidRun(f"{v.path}: the config records G but the run has no g.npy")
+    return Run(cfg, metrics, net, g, float(v.summary.get("wall_time", 0.0)))
+
+
+def read_metrics(path: str | Path) -> pd.DataFrame:
+    """A saved run's metrics, checked as :func:`load` checks them (without reading its
+    network): :class:`rrl.InvalidRun` for a folder that is not a whole run."""
+    v = run_folder.verify(path)
+    return _metrics_of(v, _config_of(v))
+
+
+def _config_of(v: run_folder.Verified) -> ExperimentConfig:
+    try:
+        return load_config(v.config)
+    except RrlError as e:
+        raise InvalidRun(f"{v.path}: config.json: {e}") from None
+
+
+def _metrics_of(v: run_folder.Verified, cfg: ExperimentConfig) -> pd.DataFrame:
+    try:
+        m = pd.read_parquet(io.BytesIO(v.files["metrics.parquet"]))
+    except Exception as e:  # pyarrow raises its own types for a damaged file
+        raise InvalidRun(f"{v.path}: metrics.parquet does not read: {e}") from None
+    if list(m.columns) != list(COLUMNS):
+        extra = sorted(set(m.columns) - set(COLUMNS))
+        missing = [c for c in COLUMNS if c not in m.columns]
+        raise InvalidRun(
+            f"{v.path}: metrics.parquet has other columns than a run's "
+            f"(foreign: {extra or 'none'}; missing: {missing or 'none'})"
+        )
+    if len(m) != cfg.steps or not np.array_equal(m["step"].to_numpy(), np.arange(cfg.steps)):
+        raise InvalidRun(
+            f"{v.path}: metrics.parquet has {len(m)} rows, not the config's {cfg.steps} steps"
+        )
+    return m
