@@ -191,3 +191,10 @@ def test_numpy_numbers_are_plain_values_in_configs_and_overrides() -> None:
     assert (cfg.steps, cfg.network.alpha, cfg.seed) == (30, 0.2, 3)
     with pytest.raises(rrl.InvalidConfig, match="not a number"):
         load_config({"steps": object()})
+
+
+def test_experiment_files_that_cannot_be_read_are_invalid_config(tmp_path: Path) -> None:
+    (tmp_path / "binary.toml").write_bytes(b"steps = \xff\xfe\n")
+    for path in (tmp_path, tmp_path / "binary.toml"):
+        with pytest.raises(rrl.InvalidConfig, match=str(path.name)):
+            load_config(path)

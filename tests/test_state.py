@@ -174,3 +174,14 @@ def test_bool_arrays_holding_bytes_other_than_0_and_1_are_refused(key: str) -> N
     for k, v in before.items():
         np.testing.assert_array_equal(net.state()[k], v, err_msg=k)
     rrl.Network.from_bytes(net.to_bytes())  # still a network that saves and loads
+
+
+def test_a_state_that_is_not_a_dict_of_names_is_invalid_state() -> None:
+    import types
+
+    net = trained_with(1)
+    s: dict[Any, Any] = net.state()
+    net.set_state(types.MappingProxyType(s))  # any mapping will do
+    for bad in ([1, 2], "w_in", {**s, 1: np.zeros(3)}, None):
+        with pytest.raises(rrl.InvalidState):
+            net.set_state(bad)  # type: ignore[arg-type]

@@ -1,7 +1,7 @@
 """Type stubs of the native module ``rrl._rrl`` (checked by ``mypy.stubtest``)."""
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal, final
 
 import numpy as np
@@ -325,7 +325,7 @@ class Network:
         """``z, f, winners, g, votes`` (arrays), ``r_internal, prediction``, ``action``."""
     def state(self) -> dict[str, np.ndarray]:
         """SPEC 1.1's state as numpy arrays."""
-    def set_state(self, state: dict[str, Any]) -> None:
+    def set_state(self, state: Mapping[str, Any]) -> None:
         """Replace the state after checking it."""
     def reset_traces(self) -> None:
         """Start a new episode."""

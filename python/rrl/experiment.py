@@ -229,14 +229,18 @@ def load_config(
     else:
         path = resolve_experiment(source)
         try:
-            data = tomllib.loads(path.read_text())
+            if path.exists() and not path.is_file():  # a folder, or a pipe that would block
+                raise InvalidConfig(f"experiment file {str(path)!r} is not a regular file")
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
         except FileNotFoundError:
             known = ", ".join(shipped_experiments())
             raise InvalidConfig(
                 f"experiment file {str(path)!r} does not exist (shipped experiments: {known})"
             ) from None
-        except tomllib.TOMLDecodeError as e:
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
             raise InvalidConfig(f"{path}: {e}") from None
+        except OSError as e:
+            raise InvalidConfig(f"experiment file {str(path)!r} cannot be read: {e}") from None
         base_dir = str(path.resolve().parent)
     dotted = {k.replace("__", "."): v for k, v in overrides.items() if v is not None}
     data = apply_overrides(data, dotted)

@@ -238,8 +238,8 @@ impl PyNetwork {
 
     /// Replace the state; shapes, dtypes and invariants are checked first, and a
     /// `ValueError` subclass names the offending key. On error nothing changes.
-    fn set_state(&mut self, py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<()> {
-        let s = state::from_dict(py, state, self.inner.config())?;
+    fn set_state(&mut self, py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<()> {
+        let s = state::from_dict(py, &state::as_dict(py, state)?, self.inner.config())?;
         self.inner.set_state(s).py()
     }
 

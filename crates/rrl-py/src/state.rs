@@ -81,6 +81,26 @@ pub fn to_dict<'py>(
     Ok(d)
 }
 
+/// A state as a dict: a `dict`, or any mapping (`dict(state)`); anything else is
+/// `InvalidState`.
+pub fn as_dict<'py>(py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    if let Ok(d) = state.cast::<PyDict>() {
+        return Ok(d.clone());
+    }
+    let is_mapping = state.hasattr("keys").unwrap_or(false);
+    let converted = is_mapping
+        .then(|| py.get_type::<PyDict>().call1((state,)))
+        .and_then(Result::ok);
+    match converted {
+        Some(d) => Ok(d.cast_into::<PyDict>()?),
+        None => {
+            let tname = state.get_type().name()?;
+            let msg = format!("a state is a dict of SPEC 1.1's keys, got {tname}");
+            Err(raise(py, Kind::InvalidState, msg))
+        }
+    }
+}
+
 /// Parse and check a state dict; errors are `ValueError` subclasses naming the key.
 pub fn from_dict(
     py: Python<'_>,
@@ -88,7 +108,10 @@ pub fn from_dict(
     c: &NetworkConfig,
 ) -> PyResult<NetworkState> {
     for key in d.keys() {
-        let key: String = key.extract()?;
+        let Ok(key) = key.extract::<String>() else {
+            let msg = format!("state keys are SPEC 1.1's names (strings), got {key:?}");
+            return Err(raise(py, Kind::InvalidState, msg));
+        };
         if !KEYS.contains(&key.as_str()) {
             let msg = format!(
                 "unknown state key `{key}`; expected exactly: {}",
