@@ -92,7 +92,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         allow_python=args.allow_python,
         **_overrides(args),
     )
-    out = Path(args.out or Path("runs") / _folder_name(r.config.name, r.config, args, True))
+    # A file that does not name its experiment is named by its file name.
+    name = r.config.name if r.config.name != "experiment" else Path(args.config).stem
+    out = Path(args.out or Path("runs") / _folder_name(name, r.config, args, True))
     s = summarize(r.metrics)
     print(
         f"{r.config.name}: {len(r.metrics)} steps in {r.wall_time * 1e3:.0f} ms; "
@@ -101,7 +103,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     )
 
     def figures(folder: Path) -> None:
-        _draw(r, folder, gif=args.gif)
+        try:
+            _draw(r, folder, gif=args.gif)
+        except Exception as e:  # a figure that fails must not cost the run
+            print(f"rrl: figures not drawn ({type(e).__name__}: {e})", file=sys.stderr)
 
     r.save(out, overwrite=args.overwrite, extra=None if args.no_plots else figures)
     print(f"wrote {out}")

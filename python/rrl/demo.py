@@ -143,7 +143,7 @@ def sim_demo(
             plots.save_all(
                 m, r.network.state(), arena.obstacles(), arena.bounds, folder / "figures"
             )
-        except ImportError as e:  # matplotlib missing
+        except Exception as e:  # matplotlib missing, or a figure failing: keep the run
             print(f"(no figures: {e})")
 
     path = r.save(out or Path("runs/demo"), overwrite=overwrite, extra=figures)

@@ -175,11 +175,13 @@ def _check_replaceable(out: Path, digest: str, overwrite: bool) -> None:
             f"{out} holds files that are not a run's ({shown}); not replacing it "
             "(choose another folder)"
         )
-    if holds_run(out) == digest or overwrite:
+    held = holds_run(out)
+    if held == digest or overwrite:
         return
+    what = "a different run (another config)" if held else "part of a run (no readable config)"
     raise RunExists(
-        f"{out} holds a different run (another config); pass overwrite=True "
-        "(--overwrite) to replace it, or choose another folder"
+        f"{out} holds {what}; pass overwrite=True (--overwrite) to replace it, or choose "
+        "another folder"
     )
 
 
