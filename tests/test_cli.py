@@ -205,3 +205,24 @@ def test_ctrl_c_stops_a_sweep_keeps_its_runs_and_says_how_to_resume(tmp_path: Pa
     assert cli.main(args) == 0  # the command it printed
     assert len(list(out.glob("base/seed-*/manifest.json"))) == 16
     assert all((d / "manifest.json").stat().st_mtime_ns == t for d, t in stamps.items())
+
+
+def test_set_keys_are_config_fields_only_and_flags_win(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # `--set steps=...` beside --steps raised TypeError (a traceback), and `--set`
+    # keys reached rrl.run's own arguments (`teacher`, `allow_python`).
+    out = str(tmp_path / "r")
+    assert (
+        cli.main(
+            ["run", "collision", "--set", "steps=30", "--steps", "20", "--out", out, "--no-plots"]
+        )
+        == 0
+    )
+    assert len(load(out).metrics) == 20
+    capsys.readouterr()
+    for bad in ("teacher=policy2", "allow_python=true", "source=x", "steps=abc"):
+        args = ["run", "collision", "--set", bad, "--no-plots", "--out", str(tmp_path / "x")]
+        assert cli.main(args) == 1, bad
+        err = capsys.readouterr().err
+        assert err.startswith("rrl: ") and err.count("\n") == 1, err

@@ -244,6 +244,13 @@ DAMAGE = {
     "foreign columns": (_foreign_columns, "other columns.*from_elsewhere"),
     "a network of another size": (_other_network, "not the network of config.json.*n_features"),
     "fewer rows": (_fewer_rows, "10 rows"),
+    "a summary of other things": (
+        lambda d: (
+            (d / "summary.json").write_text('{"mean_reward": "high"}'),
+            _rewrite_manifest(d),
+        ),
+        "summary.json holds values that are not numbers",
+    ),
     "metrics that do not read": (
         lambda d: ((d / "metrics.parquet").write_bytes(b"PAR1 junk"), _rewrite_manifest(d)),
         "metrics.parquet does not read",

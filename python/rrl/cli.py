@@ -64,7 +64,18 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
     overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
     if args.preset is not None:
         overrides["preset"] = args.preset
+    for flag in ("steps", "seed"):  # the flag wins over `--set steps=...`
+        if getattr(args, flag, None) is not None:
+            overrides[flag] = getattr(args, flag)
     return overrides
+
+
+def _resolved(args: argparse.Namespace) -> Any:
+    """The experiment with every override applied: `--set` keys are config fields
+    only (not arguments of `rrl.run`, such as `teacher` or `allow_python`)."""
+    from .experiment import load_config
+
+    return load_config(args.config, **_overrides(args))
 
 
 def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> str:
@@ -85,13 +96,7 @@ def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> s
 def _cmd_run(args: argparse.Namespace) -> int:
     from .runs import run, summarize
 
-    r = run(
-        args.config,
-        seed=args.seed,
-        steps=args.steps,
-        allow_python=args.allow_python,
-        **_overrides(args),
-    )
+    r = run(_resolved(args), allow_python=args.allow_python)
     # A file that does not name its experiment is named by its file name.
     name = r.config.name if r.config.name != "experiment" else Path(args.config).stem
     out = Path(args.out or Path("runs") / _folder_name(name, r.config, args, True))
@@ -114,18 +119,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .experiment import load_config
     from .sweep import parse_grid, sweep
 
-    overrides = _overrides(args)
+    cfg = _resolved(args)
     grid = parse_grid(args.grid) if args.grid else None
     if args.out is None:
-        cfg = load_config(args.config, steps=args.steps, **overrides)
         out = Path("runs") / _folder_name(f"sweep-{Path(args.config).stem}", cfg, args, False)
     else:
         out = Path(args.out)
     frame = sweep(
-        args.config,
+        cfg,
         seeds=args.seeds,
         grid=grid,
         out=out,
@@ -134,8 +137,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         ray_address=args.ray_address,
         progress=not args.quiet,
         allow_python=args.allow_python,
-        steps=args.steps,
-        **overrides,
     )
     cols = ["mean_reward", "final_reward", "final_hit_rate"]
     print(frame.groupby("variant")[cols].mean().to_string(float_format=lambda v: f"{v:+.3f}"))

@@ -213,6 +213,7 @@ def parse_sets(sets: Sequence[str]) -> dict[str, Any]:
 
 def load_config(
     source: str | Path | Mapping[str, Any] | ExperimentConfig | None = None,
+    /,
     **overrides: Any,
 ) -> ExperimentConfig:
     """Parse, override and validate. ``source`` is a TOML path, a dict, a config, or

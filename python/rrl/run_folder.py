@@ -97,6 +97,8 @@ def verify(path: str | Path) -> Verified:
     if config_hash(config) != manifest["config_sha256"]:
         raise bad("config.json does not match the manifest's config hash")
     summary = _json_object(files["summary.json"], "summary.json", bad)
+    if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in summary.values()):
+        raise bad("summary.json holds values that are not numbers")
     return Verified(p, config, summary, files)
 
 
