@@ -325,3 +325,16 @@ def test_a_python_teacher_returning_what_the_network_refuses_is_named(
 ) -> None:
     with pytest.raises(rrl.InvalidInput, match=f"step 0.*{match}"):
         rrl.run("collision", steps=20, teacher=lambda a, r: value)  # type: ignore[arg-type,return-value]
+
+
+def test_saves_of_one_run_from_many_threads_at_once_all_succeed(tmp_path: Path) -> None:
+    # Every save wrote `.summary.json.tmp`: concurrent writers lost each other's file.
+    from concurrent.futures import ThreadPoolExecutor
+
+    r = rrl.run("collision", seed=5, steps=30)
+    out = tmp_path / "run"
+    with ThreadPoolExecutor(4) as pool:
+        for f in [pool.submit(r.save, out) for _ in range(40)]:
+            f.result()
+    assert load(out).metrics.equals(r.metrics)
+    assert _files(tmp_path) == {"run"}

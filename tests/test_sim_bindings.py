@@ -321,3 +321,24 @@ def test_teacher_rules_beyond_the_networks_reward_bound_are_refused_by_name() ->
             rrl.Teacher.from_rules(
                 [{"when": {"hit": "front"}, "r": 0.5}, {"when": {"hit": "any"}, "r": r}]
             )
+
+
+def test_seeds_and_indices_of_the_wrong_type_or_range_are_named_errors() -> None:
+    # pyo3's typed arguments raised TypeError or OverflowError, not rrl errors.
+    for make in (
+        lambda: rrl.World(seed=2.5),  # type: ignore[arg-type]
+        lambda: rrl.World(seed=-1),
+        lambda: rrl.World().reset(seed=2**64),
+        lambda: rrl.VecWorld(2, seed=-3),
+        lambda: rrl.VecWorld(2.5),  # type: ignore[arg-type]
+        lambda: rrl.VecWorld(2).reset(seed="1"),  # type: ignore[arg-type]
+    ):
+        with pytest.raises(rrl.InvalidConfig):
+            make()
+    worlds = rrl.VecWorld(2)
+    for bad in (-1, 2, 2**70, 1.0):
+        with pytest.raises(rrl.ShapeMismatch):
+            worlds.reset_world(bad)  # type: ignore[arg-type]
+        with pytest.raises(rrl.ShapeMismatch):
+            worlds.world(bad)  # type: ignore[arg-type]
+    assert rrl.World(seed=np.uint64(2**63)).seed == 2**63

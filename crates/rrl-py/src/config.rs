@@ -81,6 +81,30 @@ pub fn integer<T: TryFrom<i128>>(value: &Bound<'_, PyAny>) -> Result<T, &'static
     T::try_from(n).map_err(|_| "out of range")
 }
 
+/// An optional seed from Python: an integer in [0, 2^64), else `InvalidConfig` naming
+/// `name` (not pyo3's `TypeError` or `OverflowError`).
+pub fn seed(py: Python<'_>, name: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u64>> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    integer::<u64>(v).map(Some).map_err(|what| {
+        let msg = format!("invalid `{name}`: must be an integer in [0, 2^64) ({what}), got {v}");
+        raise(py, Kind::InvalidConfig, msg)
+    })
+}
+
+/// An index into `0..n` from Python, else `ShapeMismatch` naming `what`.
+pub fn index(py: Python<'_>, what: &str, value: &Bound<'_, PyAny>, n: usize) -> PyResult<usize> {
+    match integer::<usize>(value) {
+        Ok(i) if i < n => Ok(i),
+        _ => Err(raise(
+            py,
+            Kind::ShapeMismatch,
+            format!("{what} index {value} out of range 0..{n}"),
+        )),
+    }
+}
+
 /// A Python real number (an `int`, a `float`, a numpy scalar, but not a bool) as f64;
 /// `Err` says what is wrong.
 pub fn real(value: &Bound<'_, PyAny>) -> Result<f64, &'static str> {

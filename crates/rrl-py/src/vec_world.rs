@@ -158,8 +158,10 @@ impl PyVecWorld {
 
     /// Resets every world (world `i` re-seeded with `seed + i` when `seed` is given).
     #[pyo3(signature = (seed=None))]
-    fn reset(&mut self, seed: Option<u64>) -> PyResult<()> {
-        let mut readings = vec![rrl_sim::Reading::default(); self.inner.len()];
+    fn reset(&mut self, py: Python<'_>, seed: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let seed = config::seed(py, "seed", seed)?;
+        let mut readings = room(self.inner.len())?;
+        readings.resize(self.inner.len(), rrl_sim::Reading::default());
         self.inner.reset(seed, &mut readings).py()?;
         self.outcomes = self.inner.worlds().iter().map(still).collect();
         Ok(())
@@ -168,12 +170,15 @@ impl PyVecWorld {
     /// Resets world `index` alone (re-seeded with `seed` when given, else continuing
     /// its own generator).
     #[pyo3(signature = (index, seed=None))]
-    fn reset_world(&mut self, py: Python<'_>, index: usize, seed: Option<u64>) -> PyResult<()> {
-        let n = self.inner.len();
-        let Some(w) = self.inner.worlds_mut().get_mut(index) else {
-            let msg = format!("world index {index} out of range 0..{n}");
-            return Err(raise(py, Kind::ShapeMismatch, msg));
-        };
+    fn reset_world(
+        &mut self,
+        py: Python<'_>,
+        index: &Bound<'_, PyAny>,
+        seed: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let index = config::index(py, "world", index, self.inner.len())?;
+        let seed = config::seed(py, "seed", seed)?;
+        let w = &mut self.inner.worlds_mut()[index];
         w.reset(seed);
         self.outcomes[index] = still(w);
         Ok(())
@@ -287,11 +292,9 @@ impl PyVecWorld {
     }
 
     /// A copy of world `index` as an `rrl.World` (for inspection or rendering).
-    fn world(&self, py: Python<'_>, index: usize) -> PyResult<PyWorld> {
-        let Some(w) = self.inner.worlds().get(index) else {
-            let msg = format!("world index {index} out of range 0..{}", self.inner.len());
-            return Err(raise(py, Kind::ShapeMismatch, msg));
-        };
+    fn world(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<PyWorld> {
+        let index = config::index(py, "world", index, self.inner.len())?;
+        let w = &self.inner.worlds()[index];
         Ok(PyWorld::from_parts(w.clone(), self.coding))
     }
 

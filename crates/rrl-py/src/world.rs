@@ -254,13 +254,17 @@ impl PyWorld {
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (arena=None, seed=0, **config))]
+    #[pyo3(
+        signature = (arena=None, seed=None, **config),
+        text_signature = "(arena=None, seed=0, **config)"
+    )]
     fn new(
         py: Python<'_>,
         arena: Option<&Bound<'_, PyAny>>,
-        seed: u64,
+        seed: Option<&Bound<'_, PyAny>>,
         config: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        let seed = crate::config::seed(py, "seed", seed)?.unwrap_or(0);
         let room = pyo3::types::PyString::new(py, "room");
         let (arena, car, coding) = Self::build(py, arena.unwrap_or(room.as_any()), config)?;
         let inner = World::new(&arena, car, seed).py()?;
@@ -274,13 +278,14 @@ impl PyWorld {
     /// Puts the car at a start drawn with the world's generator (re-seeded first when
     /// `seed` is given) and returns the reading there (bumpers clear).
     #[pyo3(signature = (seed=None))]
-    fn reset(&mut self, seed: Option<u64>) -> PyReading {
+    fn reset(&mut self, py: Python<'_>, seed: Option<&Bound<'_, PyAny>>) -> PyResult<PyReading> {
+        let seed = crate::config::seed(py, "seed", seed)?;
         if let Some(s) = seed {
             self.seed = s;
         }
-        PyReading {
+        Ok(PyReading {
             inner: self.inner.reset(seed),
-        }
+        })
     }
 
     /// Holds `action` (`0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR`) for one control step.
