@@ -166,7 +166,10 @@ def _check_replaceable(out: Path, digest: str, overwrite: bool) -> None:
         return
     if not out.is_dir():
         raise RunExists(f"{out} exists and is not a folder; not replacing it")
-    names = {e.name for e in out.iterdir()}
+    try:
+        names = {e.name for e in out.iterdir()}
+    except FileNotFoundError:  # another writer moved it aside just now
+        return
     if not names:
         return
     known = {*REQUIRED, *OPTIONAL, MANIFEST, *DERIVED, *_LEGACY}
