@@ -248,8 +248,7 @@ def run_tasks(
     done = [_done(t) for t in all_tasks]  # each folder verified once
     todo = [t for t, d in zip(all_tasks, done, strict=True) if d is None]
     rows = [_summary_row(t, d) for t, d in zip(all_tasks, done, strict=True) if d is not None]
-    if progress:
-        _announce_reruns(todo)
+    _announce_reruns(todo)
     n_workers = max(1, workers or os.cpu_count() or 1)
     steps = max((int(t.config["steps"]) for t in todo), default=0)
     where = out or os.path.commonpath([t.out for t in all_tasks])
