@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from rrl import beyond, cli, methods, study
+from rrl.sweep import run_tasks
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +61,8 @@ def test_a_second_run_reuses_the_finished_runs(written: Path) -> None:
     assert before and cached
     frame = study.run_study(study.variants(), [0], 150, runs, workers=2, progress=False)
     methods.run_methods(methods.METHODS, ("collision", "exploration"), [0], 150, runs / "methods")
-    assert len(frame) == len(before)
+    beyond_tasks = beyond.tasks(runs / "beyond", 150, beyond.SEEDS[:1])
+    again = run_tasks(beyond_tasks, workers=2, progress=False)
+    assert len(frame) + len(again) == len(before)
     assert {p: p.stat().st_mtime_ns for p in runs.rglob("summary.json")} == before
     assert {p: p.stat().st_mtime_ns for p in (runs / "methods").rglob("*.parquet")} == cached

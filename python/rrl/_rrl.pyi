@@ -1,7 +1,7 @@
 """Type stubs of the native module ``rrl._rrl`` (checked by ``mypy.stubtest``)."""
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal, final
 
 import numpy as np
@@ -306,8 +306,10 @@ class VecWorld:
         active: Sequence[bool] | None = None,
         teacher: Teacher | None = None,
         rewards: npt.NDArray[np.float64] | None = None,
+        reset: Sequence[bool] | None = None,
     ) -> None:
-        """Step the (active) worlds; write the teacher's R into ``rewards``."""
+        """Reset the ``reset`` worlds, step the (active) ones; write the teacher's R
+        into ``rewards``. Every argument is checked before any world moves."""
     def encode(self, out: npt.NDArray[np.float32]) -> None:
         """Code every world's reading into ``out`` (N, n_inputs)."""
     def read_raw(self, out: npt.NDArray[np.float32]) -> None:
@@ -337,7 +339,7 @@ class Network:
         """``z, f, winners, g, votes`` (arrays), ``r_internal, prediction``, ``action``."""
     def state(self) -> dict[str, np.ndarray]:
         """SPEC 1.1's state as numpy arrays."""
-    def set_state(self, state: dict[str, Any]) -> None:
+    def set_state(self, state: Mapping[str, Any]) -> None:
         """Replace the state after checking it."""
     def reset_traces(self) -> None:
         """Start a new episode."""

@@ -108,11 +108,18 @@ def main(steps: int = 2000, seed: int = 0, block: int = 100) -> DemoResult:
     return result
 
 
-def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | None = None) -> Path:
+def sim_demo(
+    steps: int = 2000,
+    seed: int = 0,
+    block: int = 100,
+    out: Path | None = None,
+    overwrite: bool = False,
+) -> Path:
     """The main demo: collision avoidance (policy 3B) in the simulated room of the
     paper's Figure 8, with the default preset (``robust``) and, beside it, the paper's
     parameters on the same seed. Prints both learning curves and what to look for,
-    writes the ``robust`` run's directory with its figures, and returns its path."""
+    writes the ``robust`` run's directory with its figures (refusing to replace a
+    different run unless ``overwrite``), and returns its path."""
     from .config import DEFAULT_PRESET
     from .runs import run
 
@@ -136,14 +143,19 @@ def sim_demo(steps: int = 2000, seed: int = 0, block: int = 100, out: Path | Non
             )
         print(f"{start:5d}-{start + block - 1:5d}  {cells[0]}   {cells[1]}")
     print(LOOK_FOR)
-    path = mine.save(out or Path("runs/demo"))
-    try:
-        from . import plots
 
-        arena = mine.world().arena
-        plots.save_all(mine.metrics, mine.network.state(), arena, arena.bounds, path / "figures")
-    except ImportError as e:  # matplotlib missing
-        print(f"(no figures: {e})")
+    def figures(folder: Path) -> None:
+        try:
+            from . import plots
+
+            arena = mine.world().arena
+            plots.save_all(
+                mine.metrics, mine.network.state(), arena, arena.bounds, folder / "figures"
+            )
+        except Exception as e:  # matplotlib missing, or a figure failing: keep the run
+            print(f"(no figures: {e})")
+
+    path = mine.save(out or Path("runs/demo"), overwrite=overwrite, extra=figures)
     print(f"wrote {path} (config.json, metrics.parquet, network.npz, figures/)")
     return path
 

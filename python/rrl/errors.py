@@ -1,6 +1,7 @@
 """The exceptions rrl raises. Every one is an :class:`RrlError`; where Python has a
 fitting built-in (``ValueError``, ``ArithmeticError``) the class subclasses it too, so
-``except ValueError`` keeps working."""
+``except ValueError`` keeps working. The one exception is :class:`SweepInterrupted`, a
+``KeyboardInterrupt`` (Ctrl-C), which ``except Exception`` must not swallow."""
 
 from __future__ import annotations
 
@@ -12,11 +13,15 @@ __all__ = [
     "InvalidArena",
     "InvalidConfig",
     "InvalidInput",
+    "InvalidRun",
     "InvalidState",
     "MissingDependency",
     "NumericalError",
     "RrlError",
+    "RunExists",
     "ShapeMismatch",
+    "SweepInterrupted",
+    "TooLarge",
 ]
 
 
@@ -27,6 +32,12 @@ class RrlError(Exception):
 class InvalidConfig(RrlError, ValueError):
     """A configuration parameter is unknown, of the wrong type, or out of range.
     The message names the parameter and what it must satisfy."""
+
+
+class TooLarge(InvalidConfig, MemoryError):
+    """Sizes that validate but need more memory than can be had (a network's
+    ``n_inputs * n_features``, a ``VecWorld``'s ``num_worlds``, a run's log): refused
+    with this error instead of the process aborting. The message names the size."""
 
 
 class ShapeMismatch(RrlError, ValueError):
@@ -70,3 +81,27 @@ class FileError(RrlError, OSError):
 class MissingDependency(RrlError, ImportError):
     """An optional package a feature needs is not installed (Ray for ``--backend ray``,
     stable-baselines3 and torch for the deep baselines); the message says what to install."""
+
+
+class InvalidRun(RrlError, ValueError):
+    """A run folder that is not a whole run: half-written, damaged (a file missing,
+    truncated or changed since its manifest was written), or holding another run's files
+    (metrics of other columns, a network of another size than its config). The message
+    names the folder and what is wrong."""
+
+
+class RunExists(RrlError, FileExistsError):
+    """Writing a run would replace something else: a folder holding a different run
+    (another config), or files that are not a run's. Pass ``overwrite=True``
+    (``--overwrite``) to replace a different run; other files are never removed."""
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by Ctrl-C: every finished run is kept, and running the sweep
+    again does the rest. ``done`` and ``total`` count its runs, ``out`` is its folder."""
+
+    def __init__(self, done: int, total: int, out: str) -> None:
+        super().__init__(f"{done} of {total} runs done in {out}")
+        self.done = done
+        self.total = total
+        self.out = out

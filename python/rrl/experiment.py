@@ -178,7 +178,7 @@ def parse_value(text: str) -> Any:
 def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
     """Set ``section.field`` (or ``field``) keys into a config dict. Values are taken as
     they are (command-line text is parsed once, by :func:`parse_sets`)."""
-    out: dict[str, Any] = json.loads(json.dumps(data))
+    out: dict[str, Any] = json.loads(json.dumps(data, default=_plain_value))
     if "preset" in overrides:  # first, so that network.* overrides win over it
         out = switch_preset(out, overrides["preset"])
     for key, value in overrides.items():
@@ -191,6 +191,17 @@ def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[
         else:
             out[section] = value
     return out
+
+
+def _plain_value(v: Any) -> Any:
+    """A numpy value as the Python one it holds (config values are plain data)."""
+    import numpy as np
+
+    if isinstance(v, np.generic | np.ndarray):
+        return v.tolist()
+    raise InvalidConfig(
+        f"config value {v!r} is a {type(v).__name__}, not a number, string, bool, list or table"
+    )
 
 
 def parse_sets(sets: Sequence[str]) -> dict[str, Any]:
@@ -206,6 +217,7 @@ def parse_sets(sets: Sequence[str]) -> dict[str, Any]:
 
 def load_config(
     source: str | Path | Mapping[str, Any] | ExperimentConfig | None = None,
+    /,
     **overrides: Any,
 ) -> ExperimentConfig:
     """Parse, override and validate. ``source`` is a TOML path, a dict, a config, or
@@ -222,14 +234,18 @@ def load_config(
     else:
         path = resolve_experiment(source)
         try:
-            data = tomllib.loads(path.read_text())
+            if path.exists() and not path.is_file():  # a folder, or a pipe that would block
+                raise InvalidConfig(f"experiment file {str(path)!r} is not a regular file")
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
         except FileNotFoundError:
             known = ", ".join(shipped_experiments())
             raise InvalidConfig(
                 f"experiment file {str(path)!r} does not exist (shipped experiments: {known})"
             ) from None
-        except tomllib.TOMLDecodeError as e:
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
             raise InvalidConfig(f"{path}: {e}") from None
+        except OSError as e:
+            raise InvalidConfig(f"experiment file {str(path)!r} cannot be read: {e}") from None
         base_dir = str(path.resolve().parent)
     dotted = {k.replace("__", "."): v for k, v in overrides.items() if v is not None}
     data = apply_overrides(data, dotted)
