@@ -94,18 +94,19 @@ def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> s
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .runs import run, summarize
+    from .runs import run
 
     r = run(_resolved(args), allow_python=args.allow_python)
     # A file that does not name its experiment is named by its file name.
     name = r.config.name if r.config.name != "experiment" else Path(args.config).stem
     out = Path(args.out or Path("runs") / _folder_name(name, r.config, args, True))
-    s = summarize(r.metrics)
+    s = r.summary()
     print(
         f"{r.config.name}: {len(r.metrics)} steps in {r.wall_time * 1e3:.0f} ms; "
         f"mean reward {s['mean_reward']:+.3f}, last 200 steps {s['final_reward']:+.3f}, "
         f"hit rate last 200 {s['final_hit_rate']:.1%}"
     )
+    print(behaviour_line(s))
 
     def figures(folder: Path) -> None:
         try:
@@ -116,6 +117,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     r.save(out, overwrite=args.overwrite, extra=None if args.no_plots else figures)
     print(f"wrote {out}")
     return 0
+
+
+def behaviour_line(s: dict[str, float]) -> str:
+    """What the car did at the end of a run, from its summary (``Run.summary``)."""
+    cover = f"{100 * s['coverage']:.0f}% of the floor, " if "coverage" in s else ""
+    wedged = "wedged" if s["wedged"] else "not wedged"
+    return (
+        f"last 500 steps: {cover}{s['distance']:.0f} m travelled; rocking in place "
+        f"{100 * s['rocking']:.0f}% of the last 200; longest run of hits "
+        f"{s['hit_streak']:.0f} ({wedged})"
+    )
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
@@ -138,8 +150,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         progress=not args.quiet,
         allow_python=args.allow_python,
     )
-    cols = ["mean_reward", "final_reward", "final_hit_rate"]
-    print(frame.groupby("variant")[cols].mean().to_string(float_format=lambda v: f"{v:+.3f}"))
+    cols = ["mean_reward", "final_reward", "final_hit_rate", "coverage", "rocking", "wedged"]
+    table = frame.groupby("variant")[[c for c in cols if c in frame]].mean()
+    print(table.to_string(float_format=lambda v: f"{v:+.3f}"))
+    print("(coverage: share of the floor visited in the last 500 steps; rocking: share of")
+    print(" the last 200 undoing the previous move; wedged: share of runs ending in 50 hits)")
     print(f"wrote {out} ({len(frame)} runs; summary.csv)")
     return 0
 

@@ -35,7 +35,7 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from . import _rrl, run_folder
+from . import _rrl, analysis, run_folder
 from .errors import InvalidConfig, InvalidInput, InvalidRun, RrlError
 from .experiment import ExperimentConfig, load_config
 
@@ -109,7 +109,8 @@ class Run:
 
     def summary(self) -> dict[str, float]:
         """What ``summary.json`` holds: the loop's wall time and :func:`summarize`."""
-        return {"wall_time": self.wall_time, **summarize(self.metrics)}
+        arena = _rrl.Arena.load(self.config.arena_spec())
+        return {"wall_time": self.wall_time, **summarize(self.metrics, arena=arena)}
 
     def world(self) -> _rrl.World:
         """A fresh world of this run's arena and car (for drawing)."""
@@ -120,16 +121,29 @@ class Run:
         )
 
 
-def summarize(metrics: pd.DataFrame, last: int = 200) -> dict[str, float]:
-    """Headline numbers: mean reward, hit rate overall and over the last ``last`` steps."""
+def summarize(
+    metrics: pd.DataFrame, last: int = 200, arena: analysis.FreeCells | None = None
+) -> dict[str, float]:
+    """Headline numbers: mean reward, hit rate overall and over the last ``last`` steps,
+    and what the car did at the end (``rrl.analysis``): distance travelled and coverage
+    of the floor (``arena``'s free cells) over the last 500 steps, the rocking index of
+    the last 200, the longest run of hits in the last 500 and whether that made the run
+    ``wedged`` (1.0) or not (0.0)."""
     tail = metrics.tail(last)
-    return {
+    out = {
         "steps": float(len(metrics)),
         "mean_reward": float(metrics["reward"].mean()),
         "final_reward": float(tail["reward"].mean()),
         "hit_rate": float(metrics["hit"].mean()),
         "final_hit_rate": float(tail["hit"].mean()),
+        "distance": analysis.distance_travelled(metrics, last=500),
+        "rocking": analysis.rocking_index(metrics),
+        "hit_streak": float(analysis.longest_hit_streak(metrics)),
+        "wedged": float(analysis.wedged(metrics)),
     }
+    if arena is not None:
+        out["coverage"] = analysis.coverage(metrics, arena)
+    return out
 
 
 def run(
