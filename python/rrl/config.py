@@ -117,14 +117,14 @@ PRESETS: dict[str, Preset] = {
         {"mu": 0.05},
         "The paper's parameters with the TD predictor's learning rate mu (B.5) raised "
         "from 0.01 to 0.05. With the paper's mu the predictor is slow (P reaches 90% of "
-        "its final level after a median 345 steps of collision avoidance, 113 with "
-        "mu = 0.05), so R' stays close to R and a car keeps repeating what it was "
-        "rewarded for: corner traps under policy 3B and "
-        "wall-bound straight runs under the exploration policy. Measured over 40 seeds "
-        "(docs/RESULTS.md, 'Where the paper's numbers are not reached'): collision "
+        "its final level after a median 353 steps of collision avoidance, 122 with "
+        "mu = 0.05: python benches/predictor_speed.py), so R' stays close to R and a car "
+        "keeps repeating what it was rewarded for: bump-and-back-up cycles under policy "
+        "3B and wall-bound straight runs under the exploration policy. Collision "
         "avoidance at 1000 steps, runs with a final hit rate at most half a random "
-        "policy's go from 33/40 to 40/40; exploration at 2000 steps, final reward from "
-        "-0.45 to +0.11 and steps to competence reached by 93% of seeds instead of 5%.",
+        "policy's: 33/40 with `paper`, 40/40 (tests/test_runs.py); exploration at 2000 "
+        "steps, IQM reward over the last 100 steps -0.61 with `paper`, +0.11 "
+        "(docs/RESULTS.md, Summary).",
     ),
     "robust": Preset(
         "robust",
@@ -142,8 +142,11 @@ PRESETS: dict[str, Preset] = {
         "predictor already expects it (without it, a car repeating a move that hits gets "
         "R' = 0 once the predictor has learned the hit, and never unlearns the move). "
         "Collision avoidance (policy 3B) over tuning seeds 0-39 of every family: 97-100% "
-        "of runs end below a third of a random policy's hit rate, none wedged, and it "
-        "learns as rapidly as `paper` in `room`.",
+        "of runs end below a third of a random policy's hit rate, none wedged; on the "
+        "report seeds 1000-1019, 95-100% in every family, none wedged, and as rapid as "
+        "`paper` in `room` (median lasting competence 107 steps against 108). It does "
+        "not make the exploration experiment explore: runs end circling or hitting "
+        "(docs/RESULTS.md says why).",
     ),
 }
 """Shipped presets. ``paper`` is Appendix D, never altered to fit a result; ``robust`` is
