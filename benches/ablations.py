@@ -1,4 +1,4 @@
-"""Issue 5's two coding ablations: the localist and the backprop controller.
+"""The two coding ablations of the study: the localist and the backprop controller.
 
 Each of ``rrl.ablations.localist`` and ``rrl.ablations.backprop`` (default configs) on
 policy 3B in ``room``, 2000 steps, seeds 0..19. Per seed: steps to competence

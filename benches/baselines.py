@@ -1,4 +1,4 @@
-"""The baselines of issue 5 on policy 3B in ``room``, as the results quote them.
+"""The baselines of the reproduction study on policy 3B in ``room``, as the results quote them.
 
 Every method gets the same environment steps on the same seeds (2000 steps x seeds
 0-9), and a longer budget (20,000 steps x

@@ -1,4 +1,4 @@
-"""Speed of the experiments layer (issue 4's targets).
+"""Speed of the experiments layer (targets in BENCHMARKS.md).
 
 1. One 2000-step run of ``experiments/collision.toml`` in ``room``, in process
    (``rrl.run``; the loop runs in Rust): target <= 50 ms.

@@ -1,6 +1,6 @@
 """The same network step in numpy: the comparison a user would otherwise write.
 
-SPEC 1.2 vectorised with numpy in float32 at the paper's size (22 inputs x 250
+MODEL.md §1.2 vectorised with numpy in float32 at the paper's size (22 inputs x 250
 features x 6 actions), timed per step beside ``rrl.Network.step`` driven from Python
 and the Rust criterion figure (``cargo bench -p rrl-core --bench step``).
 
@@ -29,7 +29,7 @@ STEPS = 20_000
 
 
 class NumpyNetwork:
-    """SPEC 1.2, one step at a time, in numpy float32."""
+    """MODEL.md §1.2, one step at a time, in numpy float32."""
 
     def __init__(self, seed: int) -> None:
         self.rng = np.random.default_rng(seed)
@@ -110,7 +110,7 @@ def time_steps(step: Callable[[np.ndarray, float], int], xs: np.ndarray) -> floa
 def main() -> None:
     xs = inputs(STEPS)
     results = {
-        "numpy (float32, vectorised SPEC 1.2)": time_steps(NumpyNetwork(0).step, xs),
+        "numpy (float32, vectorised MODEL.md §1.2)": time_steps(NumpyNetwork(0).step, xs),
         "rrl.Network.step from Python": time_steps(rrl.Network(seed=0).step, xs),
     }
     print("| implementation | µs per step | steps/s |")

@@ -1,4 +1,4 @@
-"""The localist and backprop controllers of issue 5: contract, determinism, the
+"""The localist and backprop controllers of the study: contract, determinism, the
 localist network's one-hot code, and learning."""
 
 from __future__ import annotations

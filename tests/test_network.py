@@ -139,3 +139,14 @@ def test_networks_are_not_picklable() -> None:
 
     with pytest.raises(rrl.RrlError, match="not picklable"):
         pickle.dumps(rrl.Network())
+
+
+def test_action_names_come_from_the_core_once() -> None:
+    # MODEL.md §3: LF, SF, RF, LR, SR, RR; the package and its figures use the core's list.
+    from rrl.plots import _common
+
+    assert rrl.ACTIONS == tuple(rrl.ACTION_NAMES) == ("LF", "SF", "RF", "LR", "SR", "RR")
+    assert len(rrl.ACTION_DESCRIPTIONS) == rrl.N_ACTIONS
+    assert rrl.ACTION_DESCRIPTIONS[1] == "straight forward"
+    assert _common.ACTION_NAMES == rrl.ACTIONS
+    assert _common.ACTION_LABELS == tuple(rrl.ACTION_DESCRIPTIONS)

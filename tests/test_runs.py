@@ -138,7 +138,7 @@ def test_with_the_robust_preset_learning_beats_a_random_policy_on_8_of_10_seeds(
 
 
 def test_with_the_fast_predictor_preset_learning_beats_a_random_policy_on_8_of_10_seeds() -> None:
-    # Issue 4's test with the shipped `fast-predictor` preset (the paper's parameters,
+    # The test with the shipped `fast-predictor` preset (the paper's parameters,
     # mu = 0.05; rrl.PRESETS says why): 10 of seeds 0-9 pass, and 40 of seeds 0-39.
     random_rate = random_policy_hit_rate(range(10))
     learned = learned_hit_rates(range(10), preset="fast-predictor")

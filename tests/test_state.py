@@ -1,4 +1,4 @@
-"""state() / set_state(): exactly SPEC 1.1's keys, round trips, and named errors."""
+"""state() / set_state(): exactly MODEL.md §1.1's keys, round trips, and named errors."""
 
 from __future__ import annotations
 

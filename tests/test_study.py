@@ -1,4 +1,4 @@
-"""Issue 5's study: its variants are valid configs, its ablations do what they say, and
+"""The study: its variants are valid configs, its ablations do what they say, and
 its measures and claims read runs correctly."""
 
 from __future__ import annotations

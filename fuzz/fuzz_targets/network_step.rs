@@ -1,7 +1,7 @@
 //! `network_step`: arbitrary sizes, parameters, inputs (NaN, inf, huge) and rewards.
 //!
 //! `NetworkConfig::validate` and `Network::new` must agree; no call panics; after
-//! every `Ok` step the SPEC 1.2 invariants hold (`state().validate(config())`: columns
+//! every `Ok` step the MODEL.md §1.2 invariants hold (`state().validate(config())`: columns
 //! of W and rows of W' sum to 1 within 1e-4, no weight negative or off its mask,
 //! nothing NaN or infinite) and `0 < M_j <= 1`; a refused step changes neither the
 //! state nor the generator (the contract of `Network::step`); a checkpoint round trip

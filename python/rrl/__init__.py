@@ -23,6 +23,8 @@ import gymnasium as _gym
 
 from . import arenas
 from ._rrl import (
+    ACTION_DESCRIPTIONS,
+    ACTION_NAMES,
     N_ACTIONS,
     N_RAW,
     PARAMETER_NAMES,
@@ -67,8 +69,8 @@ from .runs import Run, load, run
 from .sweep import sweep
 from .vector import CarVectorEnv
 
-ACTIONS: tuple[str, ...] = ("LF", "SF", "RF", "LR", "SR", "RR")
-"""SPEC 3's actions, by index: {Left, Straight, Right} x {Forward, Reverse}."""
+ACTIONS: tuple[str, ...] = tuple(ACTION_NAMES)
+"""MODEL.md §3's actions, by index: {Left, Straight, Right} x {Forward, Reverse}."""
 
 if ENV_ID not in _gym.registry:
     _gym.register(
@@ -80,6 +82,8 @@ if ENV_ID not in _gym.registry:
 
 __all__ = [
     "ACTIONS",
+    "ACTION_DESCRIPTIONS",
+    "ACTION_NAMES",
     "ENV_ID",
     "N_ACTIONS",
     "N_RAW",

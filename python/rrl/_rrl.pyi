@@ -8,6 +8,8 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "ACTION_DESCRIPTIONS",
+    "ACTION_NAMES",
     "N_ACTIONS",
     "N_RAW",
     "PARAMETER_NAMES",
@@ -36,6 +38,8 @@ __all__ = [
 __version__: str
 STATE_KEYS: list[str]
 PARAMETER_NAMES: list[str]
+ACTION_NAMES: list[str]
+ACTION_DESCRIPTIONS: list[str]
 
 def paper_config() -> dict[str, Any]:
     """Appendix D's parameters: the defaults of ``rrl.NetworkConfig``."""
@@ -136,7 +140,7 @@ _ArenaSpec = Arena | str | os.PathLike[str]
 
 @final
 class Coding:
-    """SPEC 2's sensor coding: bumpers, then ``k`` Gaussian units per sonar."""
+    """MODEL.md §2's sensor coding: bumpers, then ``k`` Gaussian units per sonar."""
 
     def __new__(cls, k: int = 4, d_max: float = 3.0) -> Coding: ...
     @property
@@ -154,7 +158,7 @@ class Coding:
 
 @final
 class Teacher:
-    """SPEC 4's reinforcement policy: an ordered list of rules. Immutable."""
+    """MODEL.md §4's reinforcement policy: an ordered list of rules. Immutable."""
 
     def __new__(cls, name: str = "policy3b") -> Teacher: ...
     @staticmethod
@@ -262,7 +266,7 @@ class World:
     def restore(self, snapshot: Snapshot) -> None:
         """Restore a snapshot."""
     def encode(self, out: npt.NDArray[np.float32] | None = None) -> npt.NDArray[np.float32]:
-        """The last reading coded (SPEC 2), into ``out`` when given."""
+        """The last reading coded (MODEL.md §2), into ``out`` when given."""
     def read_raw(self, out: npt.NDArray[np.float32] | None = None) -> npt.NDArray[np.float32]:
         """The last reading raw (bumpers, then ranges in m), into ``out`` when given."""
     @property
@@ -321,7 +325,7 @@ class VecWorld:
 
 @final
 class Network:
-    """The learning controller of SPEC 1."""
+    """The learning controller of MODEL.md §1."""
 
     def __new__(
         cls,
@@ -332,13 +336,13 @@ class Network:
         **params: Any,
     ) -> Network: ...
     def step(self, inputs: npt.ArrayLike | Sequence[float], reward: float | None = None) -> int:
-        """One step of SPEC 1.2; returns the action."""
+        """One step of MODEL.md §1.2; returns the action."""
     def act(self, inputs: npt.ArrayLike | Sequence[float]) -> int:
         """The action the network would choose, without learning."""
     def last_step(self) -> dict[str, Any]:
         """``z, f, winners, g, votes`` (arrays), ``r_internal, prediction``, ``action``."""
     def state(self) -> dict[str, np.ndarray]:
-        """SPEC 1.1's state as numpy arrays."""
+        """MODEL.md §1.1's state as numpy arrays."""
     def set_state(self, state: Mapping[str, Any]) -> None:
         """Replace the state after checking it."""
     def reset_traces(self) -> None:

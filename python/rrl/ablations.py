@@ -1,4 +1,4 @@
-"""Issue 5's two ends of the coding spectrum: what rrl's sparse code is compared with.
+"""The study's two ends of the coding spectrum: what rrl's sparse code is compared with.
 
 ``localist`` keeps rrl's learning rule and changes the code: one feature detector per
 discretised state, so that exactly one feature is active at a time. ``backprop`` keeps
@@ -9,7 +9,7 @@ episodes, and return metrics with the columns of ``rrl.baselines.q_learning``
 (``step, reward, action, hit, bumper_front, bumper_rear, x, y, heading``) plus a few
 of their own, so ``rrl.analysis`` reads them alike. Both are deterministic for a seed.
 
-The localist network is SPEC 1.2's rule unchanged; only its sizes, three parameters and
+The localist network is MODEL.md §1.2's rule unchanged; only its sizes, three parameters and
 its initial input weights differ from the paper's (see :class:`LocalistConfig`):
 ``W`` is the identity (each feature hears exactly its own state, and column
 normalisation keeps that single weight at 1, within an f32 rounding, so W never
@@ -77,7 +77,7 @@ class LocalistConfig:
 def localist_network(config: LocalistConfig | None = None, seed: int = 0) -> _rrl.Network:
     """An ``rrl.Network`` with one feature per state: ``n_inputs = n_features =
     n_states``, W (``w_in``, ``mask_in``) the identity; W', the predictor and the
-    solidification start as SPEC 1.1 says and learn by SPEC 1.2."""
+    solidification start as MODEL.md §1.1 says and learn by MODEL.md §1.2."""
     cfg = config or LocalistConfig()
     n = cfg.n_states
     net = _rrl.Network(
@@ -137,7 +137,7 @@ def localist(
 class BackpropConfig:
     """A one-step actor-critic (Sutton & Barto 2018, section 13.5) on one tanh hidden
     layer shared by a softmax actor and a linear critic, trained online by plain SGD
-    on the same 22 coded inputs (SPEC 2) and the teacher's R.
+    on the same 22 coded inputs (MODEL.md §2) and the teacher's R.
 
     Tuned briefly on seeds 100..109 (not the benchmark's 0..19), policy 3B in ``room``,
     2000 steps: these settings reached competence on all ten seeds (median 261 steps)

@@ -1,4 +1,4 @@
-"""Numbers read from a run's metrics, as the paper states its results (SPEC 5).
+"""Numbers read from a run's metrics, as the paper states its results (MODEL.md §5).
 
 Each function takes the per-step metrics of one run (a DataFrame with the columns of
 ``rrl.runs.COLUMNS``) and returns a number or a flag, so that a behaviour the paper
@@ -32,7 +32,7 @@ def mean_between(metrics: pd.DataFrame, column: str, start: int, stop: int) -> f
 
 def steps_to_competence(metrics: pd.DataFrame, rate: float = 0.02, window: int = 100) -> int | None:
     """First step at which the hit rate over the preceding ``window`` steps is below
-    ``rate`` (issue 5's competence: below 2% over 100 steps); ``None`` if never."""
+    ``rate`` (the study's competence: below 2% over 100 steps); ``None`` if never."""
     hits = metrics["hit"].astype(float).rolling(window).mean()
     ok = np.flatnonzero((hits < rate).to_numpy())
     return int(metrics["step"].iloc[ok[0]]) if len(ok) else None
@@ -231,7 +231,7 @@ def bootstrap_ci(
 
 
 CHECKPOINTS = (100, 300, 600, 2000)
-"""Steps at which issue 5 reports the learning curves (IQM over seeds)."""
+"""Steps at which the study reports the learning curves (IQM over seeds)."""
 
 
 def window_mean(metrics: pd.DataFrame, column: str, end: int, window: int = 100) -> float:

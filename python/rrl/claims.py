@@ -1,4 +1,4 @@
-"""The paper's results (SPEC 5) as rules over the study's measures, and Figure 5's
+"""The paper's results (MODEL.md §5) as rules over the study's measures, and Figure 5's
 feature detectors probed across seeds.
 
 Each claim is checked from the per-run measures of ``rrl.study.study_measures`` (one
@@ -19,7 +19,7 @@ import pandas as pd
 
 from . import _rrl, analysis
 
-ACTIONS = ("LF", "SF", "RF", "LR", "SR", "RR")
+ACTIONS = tuple(_rrl.ACTION_NAMES)
 
 
 def iqm_ci(values: pd.Series | np.ndarray) -> tuple[float, float, float]:

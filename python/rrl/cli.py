@@ -313,7 +313,7 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument(
         "--full",
         action="store_true",
-        help="issue 5's whole study (presets, ablations, sensitivity, arenas, baselines) "
+        help="the whole reproduction study (presets, ablations, sensitivity, arenas, baselines) "
         "written to --doc",
     )
     rp.add_argument(

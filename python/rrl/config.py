@@ -1,4 +1,4 @@
-"""The network's configuration: SPEC 1's parameters with the paper's defaults
+"""The network's configuration: MODEL.md §1's parameters with the paper's defaults
 (Appendix D). The Rust core is the one source of truth for the defaults; a test checks
 that this file agrees with it."""
 
@@ -16,16 +16,16 @@ __all__ = ["DEFAULT_PRESET", "PRESETS", "NetworkConfig", "Preset"]
 
 @dataclass(frozen=True)
 class NetworkConfig:
-    """Sizes and parameters of the network (SPEC 1). Build one with keywords, or take
+    """Sizes and parameters of the network (MODEL.md §1). Build one with keywords, or take
     :meth:`paper`. Values are checked by :meth:`validate` (and when a network is made).
     """
 
     n_inputs: int = 22
-    """Number of inputs (22 for SPEC 2's coding: 2 bumpers + 5 sonars x 4 units)."""
+    """Number of inputs (22 for MODEL.md §2's coding: 2 bumpers + 5 sonars x 4 units)."""
     n_features: int = 250
     """Number of feature detectors in the 1-D field."""
     n_actions: int = 6
-    """Number of actions (SPEC 3: LF, SF, RF, LR, SR, RR)."""
+    """Number of actions (MODEL.md §3: LF, SF, RF, LR, SR, RR)."""
     neighborhood: int = 5
     """N: winner-take-all reach, in units; j competes with j-N..j+N (eq. 2)."""
     local_neighborhood: int = 1
@@ -87,7 +87,7 @@ class NetworkConfig:
         return self
 
     def to_dict(self) -> dict[str, Any]:
-        """The fields as a plain dict (SPEC names)."""
+        """The fields as a plain dict (MODEL.md names)."""
         return dataclasses.asdict(self)
 
     def replace(self, **changes: Any) -> NetworkConfig:
@@ -111,7 +111,7 @@ class Preset:
 
 
 PRESETS: dict[str, Preset] = {
-    "paper": Preset("paper", {}, "Appendix D's parameters, unchanged. The default."),
+    "paper": Preset("paper", {}, "Appendix D's parameters, unchanged.."),
     "fast-predictor": Preset(
         "fast-predictor",
         {"mu": 0.05},

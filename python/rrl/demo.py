@@ -2,7 +2,7 @@
 readings, with only rewards and punishments from a teacher.
 
 Each step the "robot" finds itself in one of four situations, with sensor readings
-coded as in SPEC 2 (two bumpers, five sonars x 4 Gaussian units):
+coded as in MODEL.md §2 (two bumpers, five sonars x 4 Gaussian units):
 
 * open space: every sonar far; any forward move is fine;
 * front bumper pressed: only a reverse move is fine;
@@ -40,7 +40,7 @@ SITUATIONS: tuple[tuple[str, float, set[int]], ...] = (
 
 
 def encode(bumper_front: bool, bumper_rear: bool, sonar: npt.ArrayLike) -> npt.NDArray[np.float32]:
-    """SPEC 2's coding: bumpers, then K=4 Gaussian units per sonar over [0, d_max]."""
+    """MODEL.md §2's coding: bumpers, then K=4 Gaussian units per sonar over [0, d_max]."""
     d = np.asarray(sonar, dtype=np.float64)
     centres = np.arange(UNITS) * D_MAX / (UNITS - 1)
     sigma = D_MAX / (2 * (UNITS - 1))

@@ -1,7 +1,7 @@
 """``rrl.CarEnv``: the simulated car as a Gymnasium environment (``rrl/CarSonar-v0``).
 
 A thin Python class over :class:`rrl.World`: the physics, the sensor coding and the
-teacher's reinforcement (SPEC 4) all run in Rust. One step holds one of SPEC 3's six
+teacher's reinforcement (MODEL.md §4) all run in Rust. One step holds one of MODEL.md §3's six
 actions for one control step.
 
 >>> import gymnasium as gym
@@ -36,7 +36,7 @@ ENV_ID = "rrl/CarSonar-v0"
 """The Gymnasium id of :class:`CarEnv` (``vector_entry_point``: ``CarVectorEnv``)."""
 
 OBS_MODES: tuple[str, ...] = ("coded", "raw")
-"""``coded``: SPEC 2's input vector in [0, 1]; ``raw``: bumpers (0/1) then the five
+"""``coded``: MODEL.md §2's input vector in [0, 1]; ``raw``: bumpers (0/1) then the five
 sonar ranges (m), left, forward, right, up, rear."""
 
 ArenaSpec = Arena | str | os.PathLike[str]
@@ -139,10 +139,10 @@ class CarEnv(gym.Env[Obs, np.int64]):
             ``rrl.arenas.family("maze", seed=3)``), a shipped arena's name
             (``Arena.names()``: ``room``, ``lab``, ``corridor``, ``clutter``) or a path
             to an arena TOML file.
-        obs_mode: ``"coded"`` (default; SPEC 2's input vector, float32 in [0, 1],
+        obs_mode: ``"coded"`` (default; MODEL.md §2's input vector, float32 in [0, 1],
             length ``2 + 5 * units_per_sonar``) or ``"raw"`` (float32 ``bumper_front,
             bumper_rear`` (0/1), then the five sonar ranges in metres).
-        teacher: the reinforcement policy giving the reward (SPEC 4): a shipped name
+        teacher: the reinforcement policy giving the reward (MODEL.md §4): a shipped name
             (``policy3b``, the default; ``policy1``, ``policy2``, ``policy3a``,
             ``exploration``; also ``1``, ``2``, ``3A``, ``3B``), TOML text with
             ``[[rules]]``, a path to such a file, or an :class:`rrl.Teacher`.

@@ -50,7 +50,7 @@ class InvalidInput(RrlError, ValueError):
 
 class InvalidState(RrlError, ValueError):
     """A state handed to ``set_state`` is missing a key, has a wrong dtype, or breaks
-    an invariant of SPEC 1.1 (weights off their mask, columns not summing to 1, ...)."""
+    an invariant of MODEL.md §1.1 (weights off their mask, columns not summing to 1, ...)."""
 
 
 class NumericalError(RrlError, ArithmeticError):
@@ -67,7 +67,7 @@ class InvalidArena(RrlError, ValueError):
 
 
 class InvalidAction(RrlError, ValueError):
-    """An action outside SPEC 3's ``0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR``."""
+    """An action outside MODEL.md §3's ``0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR``."""
 
 
 class BlockedPose(RrlError, ValueError):

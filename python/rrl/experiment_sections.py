@@ -81,7 +81,7 @@ class ArenaSpec(_Strict):
 
 
 class CarSpec(_Strict):
-    """The car, its sonars and the coding of their readings (SPEC 2). Lengths in m."""
+    """The car, its sonars and the coding of their readings (MODEL.md §2). Lengths in m."""
 
     length: float = 0.45
     """Body length (m)."""
@@ -113,7 +113,7 @@ class CarSpec(_Strict):
     """Shortest range a sonar reads (m)."""
     sonar_d_max: float | None = None
     """Longest range; no echo reads this (m). Unset: ``d_max``, so that "no echo"
-    codes as the coding's far end (SPEC 2)."""
+    codes as the coding's far end (MODEL.md §2)."""
     sonar_incidence_deg: float = 22.5
     """A surface met further than this off its normal gives no echo (degrees)."""
     sonar_noise: float = 0.0
@@ -123,7 +123,7 @@ class CarSpec(_Strict):
     sonar_thin_ref_width: float = 0.15
     """Targets narrower than this are heard only at range <= d_max * width / this (m)."""
     units_per_sonar: int = 4
-    """Gaussian units per sonar in the coded input (SPEC 2's K)."""
+    """Gaussian units per sonar in the coded input (MODEL.md §2's K)."""
     d_max: float = 3.0
     """Range the coding spans (m); units are centred at k * d_max / (K - 1)."""
 
@@ -148,7 +148,7 @@ if TYPE_CHECKING:
     NetworkSpec = _Strict
 else:
     NetworkSpec = _network_spec()
-"""The network's parameters (SPEC 1, Appendix D): ``rrl.NetworkConfig`` without the
+"""The network's parameters (MODEL.md §1, Appendix D): ``rrl.NetworkConfig`` without the
 sizes that the coding and the actions fix."""
 
 
@@ -175,7 +175,7 @@ class StageSpec(_Strict):
 
 
 class TeacherSpec(_Strict):
-    """The teacher (SPEC 4): an ordered list of rules, first match gives R. Give one of
+    """The teacher (MODEL.md §4): an ordered list of rules, first match gives R. Give one of
     ``policy``, ``rules``, ``stages`` or ``python``."""
 
     policy: str | None = None

@@ -1,4 +1,4 @@
-"""The other controllers of issue 5's comparison, run on the same world and teacher.
+"""The other controllers of the study's comparison, run on the same world and teacher.
 
 Each method is a function ``f(arena, teacher, steps, seed) -> metrics`` that learns
 online for ``steps`` control steps and returns per-step metrics with the columns of

@@ -2,7 +2,7 @@
 
 The quick version of ``rrl reproduce --full`` (:mod:`rrl.results`): only the
 reproduction variants of :mod:`rrl.study` (policies 1, 2, 3A, 3B and exploration),
-10 seeds by default, one preset. Every claim of SPEC 5 is judged by the rules of
+10 seeds by default, one preset. Every claim of MODEL.md §5 is judged by the rules of
 :mod:`rrl.claims`, so the report and ``docs/RESULTS.md`` can never disagree on what
 "matched" means. The folder holds ``report.md``, ``claims.json``, the figures, and the
 run directories behind every number (``runs/``; a second call resumes).

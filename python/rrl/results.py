@@ -1,4 +1,4 @@
-"""``rrl reproduce --full``: the study of issue 5, written to ``docs/RESULTS.md``.
+"""``rrl reproduce --full``: the reproduction study, written to ``docs/RESULTS.md``.
 
 Top to bottom: run (or resume) every variant of ``rrl.study`` and every method of
 ``rrl.methods`` on the same seeds, read each run into ``rrl.analysis.measures``, and
@@ -129,7 +129,7 @@ def _document(
     unavailable = [x.name for x in methods.METHODS if x.name not in set(mm["method"])]
     machine = f"{platform.machine()}, Python {platform.python_version()}"
     parts = [
-        "# rrl: results of the reproduction study (issue 5)",
+        "# rrl: results of the reproduction study",
         f"Written by `rrl reproduce --full --seeds {seeds} --steps {steps}` ({machine}). "
         f"Every number below comes from runs of seeds 0-{seeds - 1}, each {steps} control "
         "steps of online learning in the paper's 6 m x 4 m `room` unless said otherwise. "

@@ -161,32 +161,52 @@ def holds_run(path: str | Path) -> str | None:
 
 def _check_replaceable(out: Path, digest: str, overwrite: bool) -> None:
     """Refuse (:class:`rrl.RunExists`) to write over anything but nothing, an empty
-    folder, the same run, or (with ``overwrite``) a different run."""
-    if not out.exists() and not out.is_symlink():
-        return
-    if not out.is_dir():
-        if not out.exists() and not out.is_symlink():  # another writer moved it aside just now
+    folder, the same run, or (with ``overwrite``) a different run.
+
+    Other writers may move the folder aside or put theirs in place while it is read;
+    a folder that changed under the check is checked again as it is now."""
+    for _ in range(1000):
+        try:
+            before = os.lstat(out).st_ino
+        except FileNotFoundError:
             return
-        raise RunExists(f"{out} exists and is not a folder; not replacing it")
+        refusal = _refusal(out, digest, overwrite)
+        if refusal is None:
+            return
+        try:
+            moved = os.lstat(out).st_ino != before
+        except FileNotFoundError:
+            return
+        if not moved:
+            raise refusal
+    raise RunExists(f"{out} kept being replaced by other writers while it was checked")
+
+
+def _refusal(out: Path, digest: str, overwrite: bool) -> RunExists | None:
+    """Why ``out`` may not be replaced, read once; ``None`` when it may."""
+    if not out.is_dir():
+        if not out.exists() and not out.is_symlink():
+            return None
+        return RunExists(f"{out} exists and is not a folder; not replacing it")
     try:
         names = {e.name for e in out.iterdir()}
-    except FileNotFoundError:  # another writer moved it aside just now
-        return
+    except FileNotFoundError:
+        return None
     if not names:
-        return
+        return None
     known = {*REQUIRED, *OPTIONAL, MANIFEST, *DERIVED, *_LEGACY}
     foreign = sorted(names - known)
     if foreign:
         shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
-        raise RunExists(
+        return RunExists(
             f"{out} holds files that are not a run's ({shown}); not replacing it "
             "(choose another folder)"
         )
     held = holds_run(out)
     if held == digest or overwrite:
-        return
+        return None
     what = "a different run (another config)" if held else "part of a run (no readable config)"
-    raise RunExists(
+    return RunExists(
         f"{out} holds {what}; pass overwrite=True (--overwrite) to replace it, or choose "
         "another folder"
     )

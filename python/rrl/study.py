@@ -1,4 +1,4 @@
-"""The study behind ``docs/RESULTS.md`` (issue 5), as lists of variants.
+"""The study behind ``docs/RESULTS.md``, as lists of variants.
 
 A :class:`Variant` is a shipped experiment, a label and the overrides that make it:
 the paper's experiments (policies 1, 2, 3A, 3B and exploration), the ablations, a

@@ -4,7 +4,7 @@
 //!    with `std::time::Instant`, after 10^4 warm-up steps; prints p50, p90, p99,
 //!    p99.9, p99.99 and max, and the cost of an empty `Instant` pair for scale.
 //! 2. Memory: the heap bytes that `Network::new` leaves allocated (a counting global
-//!    allocator), beside the bytes SPEC 1.1's state needs by its shapes, for the paper
+//!    allocator), beside the bytes MODEL.md §1.1's state needs by its shapes, for the paper
 //!    size and fields of 1k, 10k and 100k features; with the median step time there.
 #![allow(unsafe_code)] // the counting allocator: a GlobalAlloc impl is unsafe by definition
 
@@ -88,7 +88,7 @@ fn quantile(sorted: &[u64], q: f64) -> u64 {
     sorted[i.min(sorted.len() - 1)]
 }
 
-/// The bytes SPEC 1.1's arrays need by their shapes: W, e (f32) and the mask (bool)
+/// The bytes MODEL.md §1.1's arrays need by their shapes: W, e (f32) and the mask (bool)
 /// for the input and output projections, five f32 vectors over the field, 3 scalars.
 fn state_bytes(c: &NetworkConfig) -> usize {
     let (s_in, s_out) = (c.n_synapses_in(), c.n_synapses_out());
@@ -135,7 +135,7 @@ fn main() {
     println!("memory of Network::new and median step time by size:");
     println!(
         "| size | n_in × n_feat × n_act | heap after new (B) | peak during new (B) | \
-         SPEC 1.1 state by shape (B) | heap / state | p50 step (µs) |"
+         MODEL.md §1.1 state by shape (B) | heap / state | p50 step (µs) |"
     );
     println!("|---|---|---|---|---|---|---|");
     for (id, n_feat, steps) in [

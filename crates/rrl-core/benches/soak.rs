@@ -1,10 +1,10 @@
 //! Soak test of the paper network: `cargo bench -p rrl-core --bench soak`.
 //!
 //! 10^7 steps (set `RRL_SOAK_STEPS` to shorten) of the paper's network (22 inputs ×
-//! 250 features × 6 actions) on noisy, SPEC 2-shaped inputs with occasional finite
+//! 250 features × 6 actions) on noisy, MODEL.md §2-shaped inputs with occasional finite
 //! spikes (one step in 1000, one input multiplied by a uniform factor in
 //! [1, `RRL_SOAK_SPIKE`], default 5), rewarded by policy 3B (a bumper → -1.0, otherwise +0.8), with a new
-//! episode (`reset_traces`) every 5000 steps. Every 10^4 steps the SPEC 1.2
+//! episode (`reset_traces`) every 5000 steps. Every 10^4 steps the MODEL.md §1.2
 //! invariants are checked (`state().validate(config())`, and 0 < M_j ≤ 1); a counting
 //! global allocator shows that the steps allocate nothing, and VmRSS from
 //! `/proc/self/status` that memory stays flat. Exits non-zero on any failure.

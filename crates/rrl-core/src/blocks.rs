@@ -9,7 +9,7 @@
 //! operations of its feature in the scalar order, so results are those of the
 //! row-by-row loops they replace, bit for bit.
 //!
-//! Why blocks rather than the dense `Vec<f32>` of SPEC 1.1: with 250 features a row
+//! Why blocks rather than the dense `Vec<f32>` of MODEL.md §1.1: with 250 features a row
 //! is 1,000 bytes, so most rows start off a cache-line boundary, and a 16-lane load or
 //! store that straddles two lines costs about twice one that does not; and the 10
 //! features past the last full 16-lane vector ran in 4-lane and scalar loops. Aligned,
@@ -79,7 +79,7 @@ impl Blocked {
         Ok(m)
     }
 
-    /// From a dense row-major `[cols, rows]` matrix, transposed (W', e' of SPEC 1.1).
+    /// From a dense row-major `[cols, rows]` matrix, transposed (W', e' of MODEL.md §1.1).
     pub(crate) fn from_columns(
         src: &[f32],
         rows: usize,

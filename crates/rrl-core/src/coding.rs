@@ -1,4 +1,4 @@
-//! The sensor coding of SPEC 2: two bumpers and five sonar ranges into the network's
+//! The sensor coding of MODEL.md §2: two bumpers and five sonar ranges into the network's
 //! input vector, in `no_std` so that the robot's own computer codes its readings.
 //!
 //! Order: `bumper_front, bumper_rear` (1.0 when touching, else 0.0), then for each

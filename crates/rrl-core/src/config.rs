@@ -1,4 +1,4 @@
-//! The network's configuration: sizes and the parameters of SPEC 1 (Appendix D).
+//! The network's configuration: sizes and the parameters of MODEL.md §1 (Appendix D).
 //!
 //! Configuration is apart from state: a [`NetworkConfig`] is plain data, checked by
 //! [`NetworkConfig::validate`], and never changed by learning.
@@ -15,13 +15,13 @@ pub const MAX_RATE: f32 = 1e3;
 /// Largest eligibility time constant `tau`, `tau_out` (steps).
 pub const MAX_TAU: f32 = 1e6;
 
-/// Sizes and parameters of the network. Field names are SPEC 1's (`lambda` is the
-/// SPEC's `lambda_`; error messages use the SPEC spelling).
+/// Sizes and parameters of the network. Field names are MODEL.md §1's (`lambda` is the
+/// MODEL.md's `lambda_`; error messages use MODEL.md spelling).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct NetworkConfig {
-    /// Number of inputs `n_in` (22 for SPEC 2's coding).
+    /// Number of inputs `n_in` (22 for MODEL.md §2's coding).
     pub n_inputs: usize,
     /// Number of feature detectors `n_feat` in the 1-D field (paper: 250).
     pub n_features: usize,
@@ -71,7 +71,7 @@ pub struct NetworkConfig {
 }
 
 impl NetworkConfig {
-    /// Appendix D's parameters with SPEC 2's 22 inputs, 250 features and 6 actions.
+    /// Appendix D's parameters with MODEL.md §2's 22 inputs, 250 features and 6 actions.
     pub const fn paper() -> Self {
         Self {
             n_inputs: 22,

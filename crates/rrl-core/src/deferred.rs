@@ -1,6 +1,6 @@
 //! The part of a step's work on W and e that is left to the next step's passes.
 //!
-//! SPEC 1.2 ends a step with eq. 12 (divide each column of W by its sum) and eq. 14
+//! MODEL.md §1.2 ends a step with eq. 12 (divide each column of W by its sum) and eq. 14
 //! (e ← κ·e + (1-κ)·I·G·W with that W). Done in place, that is a third pass over W and
 //! e, after eq. 1's and eq. 24's. Nothing reads W or e between the end of one step and
 //! eq. 1 of the next, so the step records what is pending instead, and the next step
@@ -54,7 +54,7 @@ impl Deferred {
     }
 }
 
-/// W and e as SPEC 1.1 stores them (`[n_in, n_feat]`, row-major), with what is pending
+/// W and e as MODEL.md §1.1 stores them (`[n_in, n_feat]`, row-major), with what is pending
 /// applied: `flush(W·(1/s_j))` when `inv` is given, then eq. 14 when `trace` is.
 pub(crate) fn write_dense(
     w: &Blocked,

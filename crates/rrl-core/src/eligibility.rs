@@ -7,7 +7,7 @@
 //! reaching zero; subnormal arithmetic costs about a hundred times a normal operation
 //! on x86, which made a step 25× slower. So a trace whose magnitude falls below
 //! [`TRACE_FLOOR`] (2^-100) is set to exactly 0. It then changes any weight by at most
-//! α·|R'|·2^-100 less than SPEC 1.2's formula would: far below f32 resolution of a
+//! α·|R'|·2^-100 less than MODEL.md §1.2's formula would: far below f32 resolution of a
 //! weight of ordinary size. (A deliberate, documented departure; see DEVIATIONS.)
 
 /// Traces (e, e', W̿) smaller in magnitude than this are flushed to 0: 2^-100.

@@ -9,7 +9,7 @@ use core::fmt;
 pub enum Error {
     /// A configuration parameter is outside its allowed range.
     InvalidParameter {
-        /// The parameter's name as in SPEC 1 (`alpha`, `lambda_`, `neighborhood`, ...).
+        /// The parameter's name as in MODEL.md §1 (`alpha`, `lambda_`, `neighborhood`, ...).
         name: &'static str,
         /// What the parameter must satisfy, e.g. `"in [0, 1]"`.
         expected: &'static str,
@@ -57,7 +57,7 @@ pub enum Error {
     },
     /// An array given to `set_state` has the wrong number of elements.
     StateShape {
-        /// The SPEC 1.1 key (`w_in`, `mask_in`, ...).
+        /// The MODEL.md §1.1 key (`w_in`, `mask_in`, ...).
         key: &'static str,
         /// Number of elements expected.
         expected: usize,
@@ -70,9 +70,9 @@ pub enum Error {
         /// What is wrong with it.
         problem: &'static str,
     },
-    /// An array given to `set_state` breaks an invariant of SPEC 1.1 / 1.2.
+    /// An array given to `set_state` breaks an invariant of MODEL.md §1.1 / 1.2.
     InvalidState {
-        /// The SPEC 1.1 key.
+        /// The MODEL.md §1.1 key.
         key: &'static str,
         /// What is wrong, e.g. `"weight off its mask"`.
         problem: &'static str,

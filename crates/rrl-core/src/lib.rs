@@ -6,7 +6,7 @@
 //! winner-take-all, votes for actions, eligibility traces, a TD predictor that turns
 //! the teacher's reinforcement R into an internal one R', and weight solidification.
 //!
-//! Every step follows SPEC 1.2 in `f32`; equation numbers are the paper's and appear
+//! Every step follows MODEL.md §1.2 in `f32`; equation numbers are the paper's and appear
 //! in the code where they are implemented (search for `eq. 12`, `B.8`, `A.1`).
 //!
 //! ```
@@ -56,7 +56,7 @@ mod view;
 
 pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
 
-/// Largest input magnitude `step` accepts. Coded inputs (SPEC 2) lie in [0, 1]; this
+/// Largest input magnitude `step` accepts. Coded inputs (MODEL.md §2) lie in [0, 1]; this
 /// bound, with [`MAX_RATE`] and [`MAX_INTERNAL`], keeps every product of the step finite.
 ///
 /// It also keeps the network usable after inputs at the bound. G is about as large as
@@ -71,7 +71,7 @@ pub const MAX_INPUT: f32 = 10.0;
 pub const MAX_REWARD: f32 = 1e6;
 /// Largest |R'| a step accepts before it is refused as a diverging predictor.
 pub const MAX_INTERNAL: f32 = 1e9;
-/// Largest |P| a step may leave for the next one (SPEC 1.2 step 11's `p`). Eq. 20
+/// Largest |P| a step may leave for the next one (MODEL.md §1.2 step 11's `p`). Eq. 20
 /// subtracts it from every following R', and only an accepted step replaces it, so a
 /// larger `p` (after rewards near [`MAX_REWARD`], or large inputs) would have every
 /// later step refused for |R'| > [`MAX_INTERNAL`]. With |p| ≤ 10^8 and
@@ -83,7 +83,7 @@ pub use rng::NoiseRng;
 pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};
 pub use synapses::Layout;
 
-/// Action indices of SPEC 3: `{Left, Straight, Right} × {Forward, Reverse}`.
+/// Action indices of MODEL.md §3: `{Left, Straight, Right} × {Forward, Reverse}`.
 pub mod actions {
     /// Left forward.
     pub const LF: usize = 0;
@@ -99,4 +99,13 @@ pub mod actions {
     pub const RR: usize = 5;
     /// Short names, indexed by action.
     pub const NAMES: [&str; 6] = ["LF", "SF", "RF", "LR", "SR", "RR"];
+    /// The names spelled out, indexed by action (for legends and messages).
+    pub const DESCRIPTIONS: [&str; 6] = [
+        "left forward",
+        "straight forward",
+        "right forward",
+        "left reverse",
+        "straight reverse",
+        "right reverse",
+    ];
 }

@@ -2,7 +2,7 @@
 //! runs along the contiguous feature axis: the votes (eq. 4), the update and
 //! normalisation (eq. 25, 13) and the eligibility (eq. 15).
 //!
-//! SPEC 1.1's `w_out` / `elig_out` are `[n_feat, n_act]` (feature-major); here they are
+//! MODEL.md §1.1's `w_out` / `elig_out` are `[n_feat, n_act]` (feature-major); here they are
 //! transposed, `[n_act, n_feat]`, the same shape as W's `[n_in, n_feat]`. Row j of W'
 //! is column j here, so eq. 13's row sum `Σ_k W'_jk` is accumulated over k in the
 //! same order as before, and every result is bit-identical to the feature-major
@@ -41,7 +41,7 @@ fn transpose<T: Copy>(src: &[T], rows: usize, cols: usize, dst: &mut [T]) {
 }
 
 impl Output {
-    /// From SPEC 1.1's feature-major `w_out`, `elig_out`, `mask_out`.
+    /// From MODEL.md §1.1's feature-major `w_out`, `elig_out`, `mask_out`.
     pub(crate) fn from_dense(
         w: &[f32],
         e: &[f32],
@@ -60,7 +60,7 @@ impl Output {
         Ok(out)
     }
 
-    /// Write W' and e' back in SPEC 1.1's feature-major layout.
+    /// Write W' and e' back in MODEL.md §1.1's feature-major layout.
     pub(crate) fn to_dense(&self, w: &mut [f32], e: &mut [f32]) {
         self.w.to_columns(w);
         self.e.to_columns(e);
@@ -158,7 +158,7 @@ mod tests {
 
     #[test]
     fn eq15_by_hand_and_the_dense_round_trip() {
-        // 2 features × 2 actions, feature-major as SPEC 1.1 stores them.
+        // 2 features × 2 actions, feature-major as MODEL.md §1.1 stores them.
         let (w, e) = ([0.5, 0.5, 0.25, 0.75], [1.0, 1.0, 0.0, 0.0]);
         let mut out = Output::from_dense(&w, &e, &[true; 4], 2).unwrap();
         out.trace(&[0.8, 0.4], 1, 0.5);

@@ -1,4 +1,4 @@
-//! W and e stored by connection: only the synapses on `mask_in` (SPEC 1.1) are kept,
+//! W and e stored by connection: only the synapses on `mask_in` (MODEL.md §1.1) are kept,
 //! so the passes of eq. 1, 12, 14 and 24 touch each synapse, not each input-feature
 //! pair. At the paper's density (`p_in` = 0.35) that is about half the work of the
 //! dense blocks (`blocks`), and at low density far less.
@@ -54,7 +54,7 @@ pub(crate) struct Packed {
 }
 
 impl Packed {
-    /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask.
+    /// From MODEL.md §1.1's dense `[n_in, n_feat]` W, e and mask.
     pub(crate) fn from_dense(
         w: &[f32],
         e: &[f32],
@@ -154,7 +154,7 @@ impl Packed {
         })
     }
 
-    /// W and e as SPEC 1.1 stores them, with what is pending applied (as
+    /// W and e as MODEL.md §1.1 stores them, with what is pending applied (as
     /// `deferred::write_dense` does for the dense blocks): `flush(W·(1/s_j))` when `inv`
     /// is given, then eq. 14 when `trace` is. Entries off the mask are 0.
     pub(crate) fn write_dense(

@@ -29,7 +29,7 @@ pub(crate) fn accumulate(
     }
 }
 
-/// The smallest plasticity: 2^-100. SPEC 1.2 requires `0 < M_j ≤ 1`, but eq. 23 in f32
+/// The smallest plasticity: 2^-100. MODEL.md §1.2 requires `0 < M_j ≤ 1`, but eq. 23 in f32
 /// reaches subnormals once `accum_rate·R̄_j > 87` and 0 past 103 (a long run of a
 /// well-used feature gets there). M is held at this floor instead, which keeps the
 /// invariant and keeps subnormals off the hot path; such a feature is frozen either way.

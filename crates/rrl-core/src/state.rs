@@ -1,4 +1,4 @@
-//! The network's learned and transient state, under SPEC 1.1's names, and the checks
+//! The network's learned and transient state, under MODEL.md §1.1's names, and the checks
 //! that a state handed in from outside (`set_state`, a checkpoint) is consistent.
 
 use alloc::vec::Vec;
@@ -45,7 +45,7 @@ fn within(key: &'static str, v: &[f32]) -> Result<(), Error> {
     Ok(())
 }
 
-/// SPEC 1.1's state. Matrices are row-major: `w_in[i * n_feat + j]` is W_ij,
+/// MODEL.md §1.1's state. Matrices are row-major: `w_in[i * n_feat + j]` is W_ij,
 /// `w_out[j * n_act + k]` is W'_jk.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -148,7 +148,7 @@ impl NetworkState {
         self.has_prev = false;
     }
 
-    /// Check shapes and SPEC invariants against `cfg`; the error names the key.
+    /// Check shapes and MODEL.md invariants against `cfg`; the error names the key.
     pub fn validate(&self, cfg: &NetworkConfig) -> Result<(), Error> {
         let (n_in, n_feat, n_act) = (cfg.n_inputs, cfg.n_features, cfg.n_actions);
         let (syn_in, syn_out) = (cfg.n_synapses_in(), cfg.n_synapses_out());

@@ -124,7 +124,7 @@ pub(crate) enum Synapses {
 }
 
 impl Synapses {
-    /// From SPEC 1.1's dense `[n_in, n_feat]` W, e and mask, in the layout chosen for
+    /// From MODEL.md §1.1's dense `[n_in, n_feat]` W, e and mask, in the layout chosen for
     /// `kernel`.
     pub(crate) fn new(
         w: &[f32],
@@ -241,7 +241,7 @@ impl Synapses {
         }
     }
 
-    /// W and e as SPEC 1.1 stores them, with what is pending applied.
+    /// W and e as MODEL.md §1.1 stores them, with what is pending applied.
     pub(crate) fn write_dense(
         &self,
         inv: Option<&[f32]>,

@@ -1,4 +1,4 @@
-//! SPEC 1.1's state as the user reads it, brought up to date only when it is read.
+//! MODEL.md §1.1's state as the user reads it, brought up to date only when it is read.
 //!
 //! The step keeps some arrays in layouts of its own (W' and e' action-major, see
 //! `output`), so the dense arrays of [`NetworkState`] fall behind after a step.

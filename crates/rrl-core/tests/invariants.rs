@@ -1,4 +1,4 @@
-//! Property tests: SPEC 1.2's invariants hold after every step, for random sizes,
+//! Property tests: MODEL.md §1.2's invariants hold after every step, for random sizes,
 //! parameters, inputs and rewards.
 
 use proptest::prelude::*;

@@ -1,10 +1,10 @@
-//! The optimised step against a literal, slow transcription of SPEC 1.2 (naive windows,
+//! The optimised step against a literal, slow transcription of MODEL.md §1.2 (naive windows,
 //! division for normalisation, no flushing), run side by side on the same noise.
 //! They agree to f32 rounding; the first divergence names the quantity. The edge
 //! cases at the end cover a one-unit field, no competition, empty and full masks,
 //! κ = 0, non-integer exponents, negative and zero inputs, the reset of a column that
 //! sums to 0, and 2000 steps without re-synchronising the two.
-#![allow(clippy::needless_range_loop)] // the reference indexes as the SPEC writes it
+#![allow(clippy::needless_range_loop)] // the reference indexes as MODEL.md writes it
 
 use rrl_core::{Network, NetworkConfig, NetworkState, NoiseRng};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// Columns of W / rows of W' the reference reset to 1/b because they summed to 0.
 static RESETS: AtomicUsize = AtomicUsize::new(0);
 
-/// SPEC 1.2 written out as plainly as possible, on a copy of the state.
+/// MODEL.md §1.2 written out as plainly as possible, on a copy of the state.
 struct Reference {
     c: NetworkConfig,
     s: NetworkState,
@@ -79,7 +79,7 @@ impl Reference {
                 s.solid[j] += rr.max(0.0) * s.g[j];
                 m[j] = libm::expf(-c.accum_rate * s.solid[j]);
             }
-            // Beyond SPEC 1.2: eq. 24-25 learn from R' + β·min(R, 0) (`direct_punishment`).
+            // Beyond MODEL.md §1.2: eq. 24-25 learn from R' + β·min(R, 0) (`direct_punishment`).
             let rr = rr + c.direct_punishment * r.min(0.0);
             for j in 0..nf {
                 let mut sum = 0.0f32;

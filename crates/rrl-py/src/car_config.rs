@@ -8,7 +8,7 @@
 //! 2. the other car fields (`speed`, `steering_deg`, ...);
 //! 3. `sonar_*`: one value for all five sonars (`sonar_cone_deg`, `sonar_noise`, ...);
 //! 4. `d_max`: the coding's last centre and, unless `sonar_d_max` is given, every
-//!    sonar's farthest range (SPEC 2 uses one `d_max` for both);
+//!    sonar's farthest range (MODEL.md §2 uses one `d_max` for both);
 //! 5. `units_per_sonar`: the coding's K;
 //! 6. `sonars`: per-sonar overrides, a list of five dicts or a dict by sonar name,
 //!    with `SonarConfig`'s field names.

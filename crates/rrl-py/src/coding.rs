@@ -1,4 +1,4 @@
-//! `rrl.Coding`: a reading into the network's input vector (SPEC 2).
+//! `rrl.Coding`: a reading into the network's input vector (MODEL.md §2).
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;

@@ -22,7 +22,7 @@ pub enum Kind {
     ShapeMismatch,
     /// A NaN or infinite input or reward (`ValueError`).
     InvalidInput,
-    /// A state that breaks SPEC 1.1's invariants (`ValueError`).
+    /// A state that breaks MODEL.md §1.1's invariants (`ValueError`).
     InvalidState,
     /// A computation overflowed (`ArithmeticError`).
     NumericalError,

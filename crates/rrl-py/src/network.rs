@@ -9,8 +9,8 @@ use crate::config;
 use crate::error::{IntoPyResult, Kind, raise, to_py};
 use crate::state;
 
-/// The learning controller of SPEC 1: `Network(n_inputs=22, n_features=250,
-/// n_actions=6, seed=0, **params)`, params named as in SPEC 1 (`alpha`, `lambda_`, ...).
+/// The learning controller of MODEL.md §1: `Network(n_inputs=22, n_features=250,
+/// n_actions=6, seed=0, **params)`, params named as in MODEL.md §1 (`alpha`, `lambda_`, ...).
 #[pyclass(module = "rrl._rrl", name = "Network")]
 pub struct PyNetwork {
     inner: Network,
@@ -189,7 +189,7 @@ impl PyNetwork {
         })
     }
 
-    /// One step of SPEC 1.2. `inputs`: the input vector now (float32 arrays are used
+    /// One step of MODEL.md §1.2. `inputs`: the input vector now (float32 arrays are used
     /// without a copy); `reward`: the teacher's R for the previous action (None = 0).
     /// Returns the action, 0..n_actions.
     #[pyo3(signature = (inputs, reward=None))]
@@ -230,7 +230,7 @@ impl PyNetwork {
         Ok(d)
     }
 
-    /// SPEC 1.1's state: a dict of numpy arrays (copies).
+    /// MODEL.md §1.1's state: a dict of numpy arrays (copies).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.try_state().py()?;
         state::to_dict(py, s, self.inner.config())
@@ -253,7 +253,7 @@ impl PyNetwork {
         array_of(py, self.inner.plasticity())
     }
 
-    /// The resolved configuration, as a dict of SPEC names.
+    /// The resolved configuration, as a dict of MODEL.md names.
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         config::to_dict(py, self.inner.config())
@@ -291,7 +291,7 @@ impl PyNetwork {
         self.inner.config().n_actions
     }
 
-    /// Save a checkpoint (config, state and generator; SPEC 1.1 plus the noise stream)
+    /// Save a checkpoint (config, state and generator; MODEL.md §1.1 plus the noise stream)
     /// to `path`, atomically: a crash mid-save leaves the previous file intact.
     fn save(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
         let bytes = rrl_core::checkpoint::try_encode(&self.inner).py()?;

@@ -1,4 +1,4 @@
-//! `state()` / `set_state()` across the boundary: SPEC 1.1's keys ↔ numpy arrays.
+//! `state()` / `set_state()` across the boundary: MODEL.md §1.1's keys ↔ numpy arrays.
 //!
 //! Every key is checked for presence, dtype and shape here and named in the error;
 //! the invariants (masks, sums, signs) are checked by `rrl_core::NetworkState::validate`.
@@ -12,7 +12,7 @@ use rrl_core::{NetworkConfig, NetworkState};
 use crate::error::{Kind, raise, to_py};
 use crate::network::array_of;
 
-/// SPEC 1.1's keys, in its order.
+/// MODEL.md §1.1's keys, in its order.
 pub const KEYS: [&str; 14] = [
     "w_in",
     "mask_in",
@@ -95,7 +95,7 @@ pub fn as_dict<'py>(py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Boun
         Some(d) => Ok(d.cast_into::<PyDict>()?),
         None => {
             let tname = state.get_type().name()?;
-            let msg = format!("a state is a dict of SPEC 1.1's keys, got {tname}");
+            let msg = format!("a state is a dict of MODEL.md §1.1's keys, got {tname}");
             Err(raise(py, Kind::InvalidState, msg))
         }
     }
@@ -109,7 +109,7 @@ pub fn from_dict(
 ) -> PyResult<NetworkState> {
     for key in d.keys() {
         let Ok(key) = key.extract::<String>() else {
-            let msg = format!("state keys are SPEC 1.1's names (strings), got {key:?}");
+            let msg = format!("state keys are MODEL.md §1.1's names (strings), got {key:?}");
             return Err(raise(py, Kind::InvalidState, msg));
         };
         if !KEYS.contains(&key.as_str()) {

@@ -1,4 +1,4 @@
-//! `rrl.Teacher`: the reinforcement policy of SPEC 4 (an ordered list of rules).
+//! `rrl.Teacher`: the reinforcement policy of MODEL.md §4 (an ordered list of rules).
 
 use std::path::PathBuf;
 
@@ -27,7 +27,7 @@ fn from_json(text: &str) -> Result<Teacher, SimError> {
 }
 
 /// R as a Python float: the shortest decimal that reads back as the same f32
-/// (`0.8`, not `0.800000011920929`), so that rewards print as SPEC 4's table.
+/// (`0.8`, not `0.800000011920929`), so that rewards print as MODEL.md §4's table.
 pub fn r_to_f64(r: f32) -> f64 {
     format!("{r}").parse().unwrap_or(f64::from(r))
 }

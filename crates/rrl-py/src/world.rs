@@ -82,7 +82,7 @@ impl PyReading {
         (l, f, r, u, b)
     }
 
-    /// Either bumper touched (SPEC 4's "hit").
+    /// Either bumper touched (MODEL.md §4's "hit").
     #[getter]
     fn hit(&self) -> bool {
         self.inner.hit()
@@ -331,7 +331,7 @@ impl PyWorld {
         self.inner.restore(&snapshot.inner);
     }
 
-    /// The last reading coded for the network (SPEC 2), written into `out` when given
+    /// The last reading coded for the network (MODEL.md §2), written into `out` when given
     /// (a contiguous float32 array of length `n_inputs`; no allocation), else a new array.
     #[pyo3(signature = (out=None))]
     fn encode<'py>(

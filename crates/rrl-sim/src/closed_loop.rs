@@ -1,5 +1,5 @@
-//! The paper's closed loop, all in Rust: sense → code (SPEC 2) → network step
-//! (SPEC 1.2) → act → teacher (SPEC 4) → the reinforcement goes with the next step.
+//! The paper's closed loop, all in Rust: sense → code (MODEL.md §2) → network step
+//! (MODEL.md §1.2) → act → teacher (MODEL.md §4) → the reinforcement goes with the next step.
 //!
 //! One row of the [`Log`] per control step `t`: the action chosen at `t`, what the
 //! network reported while choosing it (`r_internal`, the R' of the learning done at
@@ -42,13 +42,13 @@ pub struct LoopConfig {
 /// The per-step record of a run, one entry per control step in each column.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
-    /// The teacher's R for the action of this step (SPEC 4).
+    /// The teacher's R for the action of this step (MODEL.md §4).
     pub reward: Vec<f32>,
     /// R' of this step's learning (eq. 20); 0 on the first step of an episode.
     pub r_internal: Vec<f32>,
     /// P_new of this step (B.7).
     pub prediction: Vec<f32>,
-    /// The action chosen (SPEC 3).
+    /// The action chosen (MODEL.md §3).
     pub action: Vec<u8>,
     /// A bumper touched during the action.
     pub hit: Vec<bool>,

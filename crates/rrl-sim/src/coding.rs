@@ -1,4 +1,4 @@
-//! Coding of a [`Reading`] into the network's input vector (SPEC 2), by
+//! Coding of a [`Reading`] into the network's input vector (MODEL.md §2), by
 //! [`rrl_core::coding::SensorCoding`] (the same code the robot runs).
 //!
 //! Order: `bumper_front, bumper_rear` (1.0 when touched, else 0.0), then for each

@@ -5,11 +5,11 @@
 
 use crate::error::{SimError, check_range};
 
-/// Number of sonars, in the order of SPEC 2: left, forward, right, up, rear.
+/// Number of sonars, in the order of MODEL.md §2: left, forward, right, up, rear.
 pub const N_SONARS: usize = 5;
 /// Sonar names, in reading order.
 pub const SONAR_NAMES: [&str; N_SONARS] = ["left", "forward", "right", "up", "rear"];
-/// Number of actions (SPEC 3): `0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR`.
+/// Number of actions (MODEL.md §3): `0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR`.
 pub const N_ACTIONS: usize = 6;
 
 /// Which obstacles a sonar hears.

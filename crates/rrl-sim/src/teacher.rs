@@ -1,4 +1,4 @@
-//! Teachers (SPEC 4): an ordered list of rules; the first whose condition holds gives R.
+//! Teachers (MODEL.md §4): an ordered list of rules; the first whose condition holds gives R.
 //!
 //! In a TOML (or JSON) config a teacher reads, for example:
 //!

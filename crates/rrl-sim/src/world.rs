@@ -27,7 +27,7 @@ pub struct Reading {
 }
 
 impl Reading {
-    /// Either bumper touched (SPEC 4's "hit").
+    /// Either bumper touched (MODEL.md §4's "hit").
     pub fn hit(&self) -> bool {
         self.bumper_front || self.bumper_rear
     }

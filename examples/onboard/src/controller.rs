@@ -134,7 +134,7 @@ impl Controller {
         if net.config().n_actions != rrl_core::actions::NAMES.len() {
             return Err(Error::InvalidParameter {
                 name: "n_actions",
-                expected: "6 (SPEC 3)",
+                expected: "6 (MODEL.md §3)",
             });
         }
         net.reset_traces();

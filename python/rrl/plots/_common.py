@@ -13,19 +13,14 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-ACTION_NAMES = ("LF", "SF", "RF", "LR", "SR", "RR")
-"""SPEC 3's actions by index: {Left, Straight, Right} x {Forward, Reverse}."""
-ACTION_LABELS = (
-    "left forward",
-    "straight forward",
-    "right forward",
-    "left reverse",
-    "straight reverse",
-    "right reverse",
-)
-"""The actions' names as the paper's Figure 5 writes them."""
+from .. import _rrl
+
+ACTION_NAMES = tuple(_rrl.ACTION_NAMES)
+"""MODEL.md §3's actions by index: {Left, Straight, Right} x {Forward, Reverse}."""
+ACTION_LABELS = tuple(_rrl.ACTION_DESCRIPTIONS)
+"""The actions' names spelled out, as the paper's Figure 5 writes them."""
 SONARS = ("left", "forward", "right", "up", "rear")
-"""The sonars in the input vector's order (SPEC 2)."""
+"""The sonars in the input vector's order (MODEL.md §2)."""
 
 # Forward actions in blues, reverse in reds; the straight one darkest of each.
 _ACTION_COLOURS = ("#9ecae1", "#2171b5", "#6baed6", "#fcae91", "#cb181d", "#fb6a4a")

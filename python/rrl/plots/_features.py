@@ -14,7 +14,7 @@ _RANGE_LABELS = ("near-range", "mid-range", "far-range", "max-range")  # centres
 
 
 def input_names(units_per_sonar: int = 4, d_max: float = 3.0) -> list[str]:
-    """Names of the network's inputs under SPEC 2's coding, for the paper's Figure 5.
+    """Names of the network's inputs under MODEL.md §2's coding, for the paper's Figure 5.
 
     Two bumpers, then ``units_per_sonar`` Gaussian units per sonar with centres
     ``k * d_max / (K - 1)``. With K = 4 and d_max = 3 m the units are named as the paper

@@ -2,7 +2,7 @@
 
 use rrl_core::NoiseRng;
 
-/// 64 input vectors shaped like SPEC 2's coding: bumpers 0/1, Gaussian units in (0, 1].
+/// 64 input vectors shaped like MODEL.md §2's coding: bumpers 0/1, Gaussian units in (0, 1].
 pub fn inputs(n_in: usize) -> Vec<Vec<f32>> {
     let mut rng = NoiseRng::seed_from_u64(42);
     (0..64)

@@ -1,5 +1,5 @@
 //! Checkpoints: one versioned, compact binary format for a whole network
-//! (configuration, SPEC 1.1 state and the generator), so that a run saved at step t
+//! (configuration, MODEL.md §1.1 state and the generator), so that a run saved at step t
 //! and loaded continues bit for bit as if never interrupted.
 //!
 //! Layout (little-endian):
@@ -242,7 +242,7 @@ pub(crate) fn decode_body(body: &[u8], version: u16, crc: u32) -> Result<Network
 }
 
 /// The checkpoint's content as pretty JSON, for inspection: `format_version`,
-/// `config`, `state` (SPEC 1.1's keys, matrices row-major as flat arrays) and the
+/// `config`, `state` (MODEL.md §1.1's keys, matrices row-major as flat arrays) and the
 /// generator. Not a second format: load checkpoints with [`decode`].
 #[cfg(feature = "json")]
 pub fn to_json(net: &Network) -> String {

@@ -11,7 +11,7 @@ use crate::{Error, NetworkConfig, NetworkState, learn_scratch, projection, solid
 /// The slices borrow the network's buffers, so a step allocates nothing.
 #[derive(Debug, Clone, Copy)]
 pub struct StepReport<'a> {
-    /// The chosen action, `0..n_actions` (SPEC 3: 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR).
+    /// The chosen action, `0..n_actions` (MODEL.md §3: 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR).
     pub action: usize,
     /// R' of eq. 20; 0 when no learning happened (first step after a reset).
     pub r_internal: f32,

@@ -1,5 +1,5 @@
 //! The network: its construction, its public API and the state it keeps. The step
-//! itself, in SPEC 1.2's order, is in `step.rs`; its buffers in `buffers.rs`.
+//! itself, in MODEL.md §1.2's order, is in `step.rs`; its buffers in `buffers.rs`.
 
 mod buffers;
 mod step;
@@ -22,7 +22,7 @@ use alloc::vec::Vec;
 /// The learning controller: configuration, state, generator and step buffers.
 pub struct Network {
     config: NetworkConfig,
-    /// SPEC 1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
+    /// MODEL.md §1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
     /// back from `synapses` and `output` when the state is read.
     view: StateView,
     /// W and e as the step keeps them (dense blocks or packed, `synapses`).
@@ -46,7 +46,7 @@ pub struct Network {
 }
 
 impl Network {
-    /// A new network: random masks (SPEC 1.1) and uniform weights on them (eq. 6-7).
+    /// A new network: random masks (MODEL.md §1.1) and uniform weights on them (eq. 6-7).
     ///
     /// Every buffer is reserved fallibly: sizes that validate but need more memory than
     /// can be had give [`Error::TooLarge`] naming the size, not an abort.
@@ -132,7 +132,7 @@ impl Network {
         &self.config
     }
 
-    /// The state, under SPEC 1.1's names. The first read after a step writes SPEC 1.1's
+    /// The state, under MODEL.md §1.1's names. The first read after a step writes MODEL.md §1.1's
     /// dense W, e, W', e' back from the step's layouts (allocating them on the first
     /// read of all); [`Network::try_state`] returns `TooLarge` where this would abort
     /// because that memory cannot be had.
@@ -151,7 +151,7 @@ impl Network {
         }
     }
 
-    /// [`Network::state`], or `TooLarge` when SPEC 1.1's dense arrays cannot be
+    /// [`Network::state`], or `TooLarge` when MODEL.md §1.1's dense arrays cannot be
     /// allocated (the network is unchanged then, and a later read tries again).
     pub fn try_state(&self) -> Result<&NetworkState, Error> {
         let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
@@ -171,7 +171,7 @@ impl Network {
     }
 
     /// Writes the step's W, e (with what the last step deferred), W' and e' into the
-    /// dense arrays of `s`, which have their SPEC 1.1 sizes.
+    /// dense arrays of `s`, which have their MODEL.md §1.1 sizes.
     fn write_back(&self, s: &mut NetworkState) {
         let (d, inv) = (&self.deferred, self.scratch.learn_in.inverse());
         let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, self.kappa));
@@ -234,7 +234,7 @@ impl Network {
         self.rng = rng;
     }
 
-    /// Start a new episode (SPEC 1.2, `reset_traces`).
+    /// Start a new episode (MODEL.md §1.2, `reset_traces`).
     pub fn reset_traces(&mut self) {
         // Both layouts of e and e' become 0, so the dense ones stay as current as they were.
         self.view.get_mut_fresh().reset_traces();
@@ -244,7 +244,7 @@ impl Network {
         self.scratch.n_active_prev = 0;
     }
 
-    /// One step of SPEC 1.2: `inputs` is I now, `reward` the teacher's R for the action
+    /// One step of MODEL.md §1.2: `inputs` is I now, `reward` the teacher's R for the action
     /// of the previous call (`None` means no reinforcement, R = 0; ignored on the first
     /// step after a reset). On error the state and the generator are unchanged.
     pub fn step(&mut self, inputs: &[f32], reward: Option<f32>) -> Result<StepReport<'_>, Error> {

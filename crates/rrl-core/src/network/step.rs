@@ -1,4 +1,4 @@
-//! One step of SPEC 1.2 (`Network::step_inner`), numbered as the SPEC numbers it, and
+//! One step of MODEL.md §1.2 (`Network::step_inner`), numbered as MODEL.md numbers it, and
 //! the glue that runs it under the widest instruction set the CPU has.
 
 use crate::simd::Body;
