@@ -34,7 +34,10 @@ fn _rrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("STATE_KEYS", state::KEYS.to_vec())?;
     m.add("ACTION_NAMES", rrl_core::actions::NAMES.to_vec())?;
-    m.add("ACTION_DESCRIPTIONS", rrl_core::actions::DESCRIPTIONS.to_vec())?;
+    m.add(
+        "ACTION_DESCRIPTIONS",
+        rrl_core::actions::DESCRIPTIONS.to_vec(),
+    )?;
     m.add("PARAMETER_NAMES", config::names())?;
     Ok(())
 }
