@@ -1,6 +1,6 @@
 """The two coding ablations of the study: the localist and the backprop controller.
 
-Each of ``rrl.ablations.localist`` and ``rrl.ablations.backprop`` (default configs) on
+Each of ``rrl.baselines.localist`` and ``rrl.baselines.backprop`` (default configs) on
 policy 3B in ``room``, 2000 steps, seeds 0..19. Per seed: steps to competence
 (``rrl.analysis.steps_to_competence``: first step at which the hit rate over the
 preceding 100 steps is below 2%; ``None`` if never), final hit rate and final reward
@@ -34,7 +34,8 @@ import numpy as np
 import pandas as pd
 
 import rrl
-from rrl import ablations, analysis, baselines
+from rrl import analysis, baselines
+from rrl.baselines import ablations
 
 STEPS = 2000
 SEEDS = range(20)

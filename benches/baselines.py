@@ -36,7 +36,8 @@ import numpy as np
 import pandas as pd
 
 import rrl
-from rrl import analysis, baselines, baselines_sb3
+from rrl import analysis, baselines
+from rrl.baselines import sb3 as baselines_sb3
 
 ARENA, TEACHER = "room", "policy3b"
 SHORT, LONG = (2000, tuple(range(10))), (20_000, tuple(range(5)))

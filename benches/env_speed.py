@@ -22,7 +22,7 @@ import rrl
 
 
 def single(steps: int = 20_000) -> float:
-    env = rrl.CarEnv(arena="lab", max_episode_steps=10**9)
+    env = rrl.CarEnv(arena="lab")  # CarEnv never truncates itself
     env.reset(seed=0)
     actions = np.random.default_rng(0).integers(0, 6, steps)
     t0 = time.perf_counter()

@@ -45,7 +45,7 @@ from ._rrl import (
     validate_car_config,
 )
 from .config import PRESETS, NetworkConfig, Preset
-from .env import ENV_ID, CarEnv
+from .envs import ENV_ID, CarEnv, CarVectorEnv
 from .errors import (
     BlockedPose,
     CheckpointError,
@@ -67,7 +67,6 @@ from .errors import (
 from .experiment import ExperimentConfig, load_config
 from .runs import Run, load, run
 from .sweep import sweep
-from .vector import CarVectorEnv
 
 ACTIONS: tuple[str, ...] = tuple(ACTION_NAMES)
 """MODEL.md §3's actions, by index: {Left, Straight, Right} x {Forward, Reverse}."""
@@ -75,8 +74,8 @@ ACTIONS: tuple[str, ...] = tuple(ACTION_NAMES)
 if ENV_ID not in _gym.registry:
     _gym.register(
         id=ENV_ID,
-        entry_point="rrl.env:make_car_env",
-        vector_entry_point="rrl.vector:CarVectorEnv",
+        entry_point="rrl.envs:make_car_env",
+        vector_entry_point="rrl.envs:CarVectorEnv",
         max_episode_steps=2000,
     )
 

@@ -207,7 +207,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     if args.full:
-        from .results import write_results
+        from .study.results import write_results
 
         doc = write_results(
             Path(args.doc),
@@ -218,7 +218,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         )
         print(f"wrote {doc}")
         return 0
-    from .reproduce import reproduce
+    from .study.reproduce import reproduce
 
     report = reproduce(
         Path(args.out), seeds=args.seeds or 10, steps=args.steps, preset=args.preset or "paper"

@@ -1,0 +1,112 @@
+"""``rrl reproduce``: the paper's two experiments with one preset, in a report folder.
+
+The quick version of ``rrl reproduce --full`` (:mod:`rrl.study.results`): only the
+reproduction variants of :mod:`rrl.study.design` (policies 1, 2, 3A, 3B and exploration),
+10 seeds by default, one preset. Every claim of MODEL.md §5 is judged by the rules of
+:mod:`rrl.study.claims`, so the report and ``docs/RESULTS.md`` can never disagree on what
+"matched" means. The folder holds ``report.md``, ``claims.json``, the figures, and the
+run directories behind every number (``runs/``; a second call resumes).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+from .. import _rrl, plots
+from ..errors import InvalidConfig
+from . import design as study
+from .tables import curves_table, markdown, policies_table, preset_claims
+
+
+def _metrics(frame: pd.DataFrame, keys: dict[str, str]) -> pd.DataFrame:
+    """The per-step metrics of the runs of the given variant keys, labelled."""
+    parts = []
+    for row in frame[frame["variant"].isin(keys)].itertuples():
+        m = pd.read_parquet(Path(str(row.path)) / "metrics.parquet")
+        parts.append(m.assign(variant=keys[str(row.variant)], seed=row.seed))
+    return pd.concat(parts, ignore_index=True)
+
+
+def reproduce(
+    out: Path,
+    seeds: int = 10,
+    steps: int = 2000,
+    preset: str = "paper",
+    progress: Callable[[str], None] = print,
+) -> Path:
+    """Run the experiments and write ``out/report.md`` with figures; returns its path."""
+    if preset not in study.PRESET_NAMES:
+        raise InvalidConfig(f"unknown preset `{preset}`; presets: {', '.join(study.PRESET_NAMES)}")
+    out.mkdir(parents=True, exist_ok=True)
+    vs = [v for v in study.variants() if v.group == "reproduction" and v.preset == preset]
+    progress(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
+    frame = study.run_study(vs, list(range(seeds)), steps, out / "runs", progress=False)
+    m = study.study_measures(vs, frame)
+    table = preset_claims(m, preset)
+
+    figs = out / "figures"
+    figs.mkdir(exist_ok=True)
+    collision = {v.key: v.label for v in vs if v.experiment == "collision"}
+    exploration = {v.key: v.label for v in vs if v.experiment == "exploration"}
+    plots.reinforcement_curves(
+        _metrics(frame, collision), path=figs / "policies.png", title="Experiment 1: policies"
+    )
+    plots.reinforcement_curves(
+        _metrics(frame, exploration), path=figs / "exploration.png", title="Experiment 2"
+    )
+    first = {
+        exp: Path(str(frame.loc[frame["variant"] == key, "path"].iloc[0]))
+        for exp, key in (
+            ("collision", next(k for k, lab in collision.items() if lab == "policy 3B")),
+            ("exploration", next(iter(exploration))),
+        )
+    }
+    arena = _rrl.Arena.load("room")
+    for exp, run_dir in first.items():
+        m0 = pd.read_parquet(run_dir / "metrics.parquet")
+        plots.paths(m0, arena, arena.bounds, path=figs / f"{exp}_paths.png")
+    net = _rrl.Network.load(first["collision"] / "network.rrl")
+    features = plots.feature_table_markdown(plots.feature_table(net.state()))
+
+    text = f"""# rrl reproduces Fagg, Lotspeich, Hoff & Bekey (`{preset}` preset)
+
+Command: `rrl reproduce --out {out} --seeds {seeds} --steps {steps} --preset {preset}`.
+Seeds 0-{seeds - 1}, {steps} steps each, in the paper's `room`. Aggregates: the IQM over
+seeds with a 95% bootstrap interval; steps until an event: the median, a seed that never
+gets there counted as infinitely late. The rule that decides "matched" is in the last
+column (the same rules as `docs/RESULTS.md`, written by `rrl reproduce --full`).
+
+{markdown(table)}
+
+## Learning curves (IQM [95% CI] over the 100 steps ending at each step)
+
+{markdown(curves_table(m, (preset,)))}
+
+## Experiment 1: collision avoidance
+
+![policies](figures/policies.png)
+
+{markdown(policies_table(m, preset))}
+
+Paths of policy 3B, seed 0, first and last 100 steps (hits marked):
+
+![paths](figures/collision_paths.png)
+
+Most used feature detectors of policy 3B, seed 0 (the paper's Figure 5):
+
+{features}
+
+## Experiment 2: exploration
+
+![exploration](figures/exploration.png)
+
+![exploration paths](figures/exploration_paths.png)
+"""
+    report = out / "report.md"
+    report.write_text(text)
+    (out / "claims.json").write_text(json.dumps(table.to_dict(orient="records"), indent=2) + "\n")
+    return report
