@@ -186,3 +186,13 @@ def test_observations_written_into_arrays_of_any_memory_order_are_the_same(mode:
         np.testing.assert_array_equal(out, ref)
     with pytest.raises(rrl.ShapeMismatch):
         write(np.empty((4, width), np.float64))
+
+
+def test_the_vector_env_checks_its_episode_length_as_it_truncates_itself() -> None:
+    from rrl.envs.common import check_max_episode_steps
+
+    check_max_episode_steps(None)
+    check_max_episode_steps(1)
+    for bad in (0, -3):
+        with pytest.raises(rrl.InvalidConfig, match="max_episode_steps"):
+            rrl.CarVectorEnv(num_envs=2, max_episode_steps=bad)

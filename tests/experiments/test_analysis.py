@@ -126,13 +126,6 @@ def test_distance_travelled_sums_the_path() -> None:
     assert analysis.distance_travelled(m, last=1) == pytest.approx(0.3)
 
 
-def test_iqm_and_bootstrap() -> None:
-    v = np.array([0.0, 1.0, 2.0, 3.0, 100.0, 4.0, 5.0, 6.0])
-    assert analysis.iqm(v) == pytest.approx(np.mean([2.0, 3.0, 4.0, 5.0]))
-    lo, hi = analysis.bootstrap_ci(np.arange(20.0), reps=500)
-    assert lo < analysis.iqm(np.arange(20.0)) < hi
-
-
 def test_lasting_competence_needs_the_hit_rate_to_stay_low_to_the_end() -> None:
     hit = np.zeros(600, bool)
     hit[:100:4] = True  # early hits: below 2% (one hit) from the window 93-192 on

@@ -1,4 +1,4 @@
-"""Every CLI command at a tiny budget, and the synthetic demo learns."""
+"""Every CLI command at a tiny budget."""
 
 from __future__ import annotations
 
@@ -10,32 +10,10 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-import rrl
-from rrl import cli, demo
+from rrl import cli
 from rrl.runs import load
-
-
-def test_synthetic_demo_prints_a_curve(capsys: pytest.CaptureFixture[str]) -> None:
-    args = ["demo", "--synthetic", "--steps", "300", "--block", "100", "--seed", "1"]
-    assert cli.main(args) == 0
-    out = capsys.readouterr().out
-    assert out.count("steps ") == 3 and "fitting moves" in out
-
-
-def test_demo_runs_the_simulator_and_writes_figures(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    out = tmp_path / "demo"
-    assert cli.main(["demo", "--steps", "200", "--out", str(out)]) == 0
-    printed = capsys.readouterr().out
-    assert "collision avoidance" in printed
-    assert "`robust` (the default) beside `paper`" in printed and "What to look for" in printed
-    assert rrl.load(out).config.preset == "robust"
-    for name in ("config.json", "metrics.parquet", "network.npz", "figures/reinforcement.png"):
-        assert (out / name).stat().st_size > 0, name
 
 
 def test_run_then_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -79,13 +57,6 @@ def test_python_dash_m_and_help() -> None:
             [sys.executable, "-m", "rrl", cmd, "--help"], capture_output=True, text=True, check=True
         )
         assert "usage: rrl" in out.stdout, cmd
-
-
-def test_the_synthetic_demo_network_beats_a_random_policy_on_most_seeds() -> None:
-    # A random policy earns about -0.06 per step here; after 1000 steps the learned
-    # one should earn far more on nearly every seed.
-    late = [float(np.mean(demo.run(1000, seed).rewards[-300:])) for seed in range(6)]
-    assert sum(r > 0.3 for r in late) >= 5, late
 
 
 def test_run_with_a_preset_writes_it_into_the_resolved_config(

@@ -208,3 +208,17 @@ def test_experiment_files_that_cannot_be_read_are_invalid_config(tmp_path: Path)
     for path in (tmp_path, tmp_path / "binary.toml"):
         with pytest.raises(rrl.InvalidConfig, match=str(path.name)):
             load_config(path)
+
+
+def test_an_override_key_is_checked_against_the_models_fields() -> None:
+    from rrl.experiment import apply_overrides, check_key
+
+    check_key("network.alpha")
+    check_key("steps")
+    with pytest.raises(rrl.InvalidConfig, match=r"`car` has: .*speed"):
+        check_key("car.sped")
+    with pytest.raises(rrl.InvalidConfig, match="unknown section `netwrok`"):
+        apply_overrides({}, {"netwrok.alpha": 0.1})
+    # preset first, so that a network field set with it wins over the preset's value
+    out = apply_overrides({}, {"network.direct_punishment": 0.5, "preset": "paper"})
+    assert out["preset"] == "paper" and out["network"]["direct_punishment"] == 0.5

@@ -280,3 +280,43 @@ def test_save_all_writes_every_file(
 def test_save_all_skips_what_it_lacks(sweep: pd.DataFrame, tmp_path: Path) -> None:
     out = plots.save_all(sweep, None, ARENA, BOUNDS, tmp_path)
     assert set(out) == {"reinforcement", "paths", "actions"}
+
+
+def test_the_study_figures_draw_one_panel_per_axis_and_one_bar_per_method(
+    tmp_path: Path,
+) -> None:
+    from rrl.plots import study_figures
+
+    rows = [
+        {
+            "group": "sensitivity",
+            "experiment": "collision",
+            "axis": axis,
+            "preset": preset,
+            "value": value,
+            "final_hit": 0.1 * value + seed / 100,
+            "seed": seed,
+        }
+        for axis in ("network.alpha", "car.speed", "network.beta")
+        for preset in ("paper", "fast-predictor")
+        for value in (1.0, 2.0)
+        for seed in range(4)
+    ]
+    fig = study_figures.sensitivity(
+        pd.DataFrame(rows), "collision", "final_hit", tmp_path / "s.png"
+    )
+    visible = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in visible] == ["network.alpha", "car.speed", "network.beta"]
+    assert (tmp_path / "s.png").stat().st_size > 1000
+    table = pd.DataFrame(
+        [
+            {"experiment": "collision", "method": m, "seed": s, "final_hit": h, "final_reward": -h}
+            for m, h in (("rrl", 0.02), ("random policy", 0.3))
+            for s in range(5)
+        ]
+    )
+    fig = study_figures.methods(table, "collision", tmp_path / "m.png")
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert labels == ["rrl", "random policy"]
+    bars = [p.get_width() for p in fig.axes[0].patches]
+    assert bars == pytest.approx([0.02, 0.3])

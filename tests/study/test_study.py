@@ -88,17 +88,18 @@ def test_measures_of_a_hand_made_run() -> None:
     assert np.isnan(got["reward@600"])
 
 
-def test_censored_statistics_count_never_as_late() -> None:
-    assert claims.censored_median(np.array([100.0, np.nan, np.nan])) == np.inf
-    assert claims.censored_median(np.array([100.0, 200.0, np.nan])) == 200.0
-    assert claims.fmt_steps(np.array([100.0, 300.0, np.nan])) == "300 (2/3 seeds)"
-    m, lo, hi = claims.iqm_ci(np.arange(20.0))
-    assert lo <= m <= hi and m == pytest.approx(9.5)
-
-
 def test_figure5_probes_read_a_trained_network(tmp_path: Path) -> None:
     r = rrl.run("collision", seed=0, steps=400)
     r.save(tmp_path / "run")
     table = claims.figure5_table([tmp_path / "run"])
     assert list(table["situation"]) == [p.situation for p in claims.PROBES]
     assert table["as the paper"].str.match(r"^[01]/1$").all()
+
+
+def test_steps_until_read_as_the_censored_median_and_how_many_got_there() -> None:
+    assert claims.fmt_steps(np.array([100.0, 300.0, np.nan])) == "300 (2/3 seeds)"
+    assert claims.fmt_steps(np.array([np.nan, np.nan])) == "never (0/2 seeds)"
+    assert claims.fmt_iqm(np.array([np.nan])) == "—"
+    # the claims aggregate with the library's statistics, not copies of their own
+    assert claims.iqm_ci is analysis.stats.iqm_ci
+    assert claims.censored_median is analysis.stats.censored_median
