@@ -3,9 +3,10 @@
 The library (``rrl`` and every module outside ``rrl.study`` and ``rrl.baselines``)
 never imports the reproduction study or the baselines: they are built on it, not the
 other way. The one door from the library into the study is the CLI's ``reproduce``
-command, which imports it when it runs. The baselines may use the library but not the
-study. A name imported from another package is public there (no leading underscore),
-so that no package leans on another's internals.
+command (``rrl.cli.commands.cmd_reproduce``), which imports it when it runs. The
+baselines may use the library but not the study. A name imported from another package
+is public there (no leading underscore), so that no package leans on another's
+internals.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def in_group(name: str, group: str) -> bool:
 LIBRARY = sorted(
     n
     for n in MODULES
-    if not in_group(n, STUDY) and not in_group(n, BASELINES) and n != "rrl.__main__"
+    if not in_group(n, STUDY) and not in_group(n, BASELINES) and not n.endswith(".__main__")
 )
 
 
@@ -84,7 +85,8 @@ def test_the_module_walk_sees_every_subpackage() -> None:
     packages = {n for n, p in MODULES.items() if p.name == "__init__.py"}
     assert {"rrl.experiment", "rrl.sweep", "rrl.envs", "rrl.analysis", "rrl.plots"} <= packages
     assert {STUDY, BASELINES} <= packages
-    assert "rrl.cli" in LIBRARY and "rrl.study.claims" not in LIBRARY
+    assert {"rrl.cli", "rrl.cli.commands"} <= set(LIBRARY)
+    assert "rrl.study.claims" not in LIBRARY and "rrl.__main__" not in LIBRARY
 
 
 def test_importing_the_library_loads_neither_the_study_nor_the_baselines() -> None:
@@ -108,7 +110,9 @@ def test_a_library_module_names_the_study_only_in_the_reproduce_command(name: st
     for mod, imported, func in imports(name):
         reached = target(mod, imported)
         if in_group(reached, STUDY):
-            assert (name, func) == ("rrl.cli", "_cmd_reproduce"), f"{name} imports {reached}"
+            assert (name, func) == ("rrl.cli.commands", "cmd_reproduce"), (
+                f"{name} imports {reached}"
+            )
         assert not in_group(reached, BASELINES), f"{name} imports {reached}"
 
 

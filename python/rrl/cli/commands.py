@@ -1,0 +1,210 @@
+"""The ``rrl`` commands, one function per sub-command: each takes the parsed arguments,
+does its job, prints what it wrote, and returns the exit code.
+
+Heavy modules are imported inside the command that needs them, so that ``rrl --help``
+stays fast; the reproduction study (:mod:`rrl.study`) is imported only by
+:func:`cmd_reproduce`, when it runs: the library itself never imports it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidRun
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    from ..experiment import parse_sets
+
+    overrides = {k.replace(".", "__"): v for k, v in parse_sets(args.sets).items()}
+    if args.preset is not None:
+        overrides["preset"] = args.preset
+    for flag in ("steps", "seed"):  # the flag wins over `--set steps=...`
+        if getattr(args, flag, None) is not None:
+            overrides[flag] = getattr(args, flag)
+    return overrides
+
+
+def _resolved(args: argparse.Namespace) -> Any:
+    """The experiment with every override applied: `--set` keys are config fields
+    only (not arguments of `rrl.run`, such as `teacher` or `allow_python`)."""
+    from ..experiment import load_config
+
+    return load_config(args.config, **_overrides(args))
+
+
+def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> str:
+    """A default folder: ``<stem>-<preset>[-seed<n>][-steps<n>][-<sets>]``, with the
+    steps only when they are not the experiment file's own."""
+    from ..experiment import load_config
+
+    parts = [stem, cfg.preset]
+    if seed:
+        parts.append(f"seed{cfg.seed}")
+    if args.steps is not None and args.steps != load_config(args.config).steps:
+        parts.append(f"steps{cfg.steps}")
+    if args.sets:
+        parts.append(",".join(s.replace(" ", "") for s in args.sets))
+    return "-".join(parts).replace("/", "_").replace("\\", "_")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from ..runs import run
+
+    r = run(_resolved(args), allow_python=args.allow_python)
+    # A file that does not name its experiment is named by its file name.
+    name = r.config.name if r.config.name != "experiment" else Path(args.config).stem
+    out = Path(args.out or Path("runs") / _folder_name(name, r.config, args, True))
+    s = r.summary()
+    print(
+        f"{r.config.name}: {len(r.metrics)} steps in {r.wall_time * 1e3:.0f} ms; "
+        f"mean reward {s['mean_reward']:+.3f}, last 200 steps {s['final_reward']:+.3f}, "
+        f"hit rate last 200 {s['final_hit_rate']:.1%}"
+    )
+    print(behaviour_line(s))
+
+    def figures(folder: Path) -> None:
+        try:
+            _draw(r, folder, gif=args.gif)
+        except Exception as e:  # a figure that fails must not cost the run
+            print(f"rrl: figures not drawn ({type(e).__name__}: {e})", file=sys.stderr)
+
+    r.save(out, overwrite=args.overwrite, extra=None if args.no_plots else figures)
+    print(f"wrote {out}")
+    return 0
+
+
+def behaviour_line(s: dict[str, float]) -> str:
+    """What the car did at the end of a run, from its summary (``Run.summary``)."""
+    cover = f"{100 * s['coverage']:.0f}% of the floor, " if "coverage" in s else ""
+    wedged = "wedged" if s["wedged"] else "not wedged"
+    return (
+        f"last 500 steps: {cover}{s['distance']:.0f} m travelled; rocking in place "
+        f"{100 * s['rocking']:.0f}% of the last 200; longest run of hits "
+        f"{s['hit_streak']:.0f} ({wedged})"
+    )
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from ..sweep import parse_grid, sweep
+
+    cfg = _resolved(args)
+    grid = parse_grid(args.grid) if args.grid else None
+    if args.out is None:
+        out = Path("runs") / _folder_name(f"sweep-{Path(args.config).stem}", cfg, args, False)
+    else:
+        out = Path(args.out)
+    frame = sweep(
+        cfg,
+        seeds=args.seeds,
+        grid=grid,
+        out=out,
+        workers=args.workers,
+        backend=args.backend,
+        ray_address=args.ray_address,
+        progress=not args.quiet,
+        allow_python=args.allow_python,
+    )
+    cols = ["mean_reward", "final_reward", "final_hit_rate", "coverage", "rocking", "wedged"]
+    table = frame.groupby("variant")[[c for c in cols if c in frame]].mean()
+    print(table.to_string(float_format=lambda v: f"{v:+.3f}"))
+    print("(coverage: share of the floor visited in the last 500 steps; rocking: share of")
+    print(" the last 200 undoing the previous move; wedged: share of runs ending in 50 hits)")
+    print(f"wrote {out} ({len(frame)} runs; summary.csv)")
+    return 0
+
+
+def _draw(r: Any, folder: Path, gif: bool = False) -> list[Path]:
+    """The figures of run ``r`` into ``folder/figures``."""
+    from .. import plots
+
+    arena = r.world().arena
+    written = plots.save_all(
+        r.metrics,
+        r.network.state(),
+        arena,
+        arena.bounds,
+        folder / "figures",
+        g_history=r.g,
+        gif=gif,
+    )
+    return list(written.values())
+
+
+def _plot_run(path: Path, gif: bool = False) -> list[Path]:
+    from ..runs import load
+
+    return _draw(load(path), path, gif=gif)
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from .. import plots
+    from ..sweep import load_metrics
+
+    path = Path(args.path)
+
+    def skip(folder: Path, e: InvalidRun) -> None:
+        print(f"rrl: skipped {folder}: {e}", file=sys.stderr)
+
+    if (path / "config.json").exists() or (path / "manifest.json").exists():
+        written = _plot_run(path, gif=args.gif)
+    else:
+        metrics = load_metrics(path, on_damaged=skip)
+        out = Path(args.out or path / "figures")
+        out.mkdir(parents=True, exist_ok=True)
+        fig_path = out / "reinforcement.png"
+        plots.reinforcement_curves(metrics, path=fig_path, title=path.name)
+        written = [fig_path]
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    if args.full:
+        from ..study.results import write_results
+
+        doc = write_results(
+            Path(args.doc),
+            Path(args.runs),
+            seeds=args.seeds or 20,
+            steps=args.steps,
+            workers=args.workers,
+        )
+        print(f"wrote {doc}")
+        return 0
+    from ..study.reproduce import reproduce
+
+    report = reproduce(
+        Path(args.out), seeds=args.seeds or 10, steps=args.steps, preset=args.preset or "paper"
+    )
+    print(f"wrote {report}")
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    if args.synthetic:
+        from .. import demo
+
+        demo.main(steps=args.steps, seed=args.seed, block=args.block)
+        return 0
+    from ..demo import sim_demo
+
+    out = args.out
+    if out is None:
+        out = (
+            "runs/demo"
+            if (args.steps, args.seed) == (2000, 0)
+            else (f"runs/demo-seed{args.seed}-steps{args.steps}")
+        )
+    sim_demo(
+        steps=args.steps,
+        seed=args.seed,
+        block=args.block,
+        out=Path(out),
+        overwrite=args.overwrite,
+    )
+    return 0
