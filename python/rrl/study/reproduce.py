@@ -18,7 +18,7 @@ import pandas as pd
 
 from .. import _rrl, plots
 from ..errors import InvalidConfig
-from . import design as study
+from . import design
 from .tables import curves_table, markdown, policies_table, preset_claims
 
 
@@ -39,13 +39,13 @@ def reproduce(
     progress: Callable[[str], None] = print,
 ) -> Path:
     """Run the experiments and write ``out/report.md`` with figures; returns its path."""
-    if preset not in study.PRESET_NAMES:
-        raise InvalidConfig(f"unknown preset `{preset}`; presets: {', '.join(study.PRESET_NAMES)}")
+    if preset not in design.PRESET_NAMES:
+        raise InvalidConfig(f"unknown preset `{preset}`; presets: {', '.join(design.PRESET_NAMES)}")
     out.mkdir(parents=True, exist_ok=True)
-    vs = [v for v in study.variants() if v.group == "reproduction" and v.preset == preset]
+    vs = [v for v in design.variants() if v.group == "reproduction" and v.preset == preset]
     progress(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
-    frame = study.run_study(vs, list(range(seeds)), steps, out / "runs", progress=False)
-    m = study.study_measures(vs, frame)
+    frame = design.run_study(vs, list(range(seeds)), steps, out / "runs", progress=False)
+    m = design.study_measures(vs, frame)
     table = preset_claims(m, preset)
 
     figs = out / "figures"

@@ -16,8 +16,7 @@ import pandas as pd
 
 from .. import _rrl, plots
 from ..plots import study_figures as study_plots
-from . import beyond, beyond_tables, claims, methods
-from . import design as study
+from . import beyond, beyond_tables, claims, design, methods
 from .tables import (
     EXPERIMENTS,
     MAIN_VARIANT,
@@ -46,10 +45,10 @@ def write_results(
     figs = doc.parent / "figures"
     figs.mkdir(parents=True, exist_ok=True)
     seed_list = list(range(seeds))
-    vs = study.variants()
+    vs = design.variants()
     progress(f"rrl: {len(vs)} variants x {seeds} seeds x {steps} steps ...")
-    frame = study.run_study(vs, seed_list, steps, runs, workers=workers, progress=False)
-    m = study.study_measures(vs, frame)
+    frame = design.run_study(vs, seed_list, steps, runs, workers=workers, progress=False)
+    m = design.study_measures(vs, frame)
     progress(f"other methods: {[x.name for x in methods.METHODS if x.available()]} ...")
     mruns = methods.run_methods(methods.METHODS, EXPERIMENTS, seed_list, steps, runs / "methods")
     mm = methods.method_measures(mruns)
@@ -58,7 +57,7 @@ def write_results(
     progress("figures and tables ...")
     figures = _figures(m, mm, frame, vs, figs)
     fig5 = {
-        p: claims.figure5_table(_run_dirs(frame, vs, "collision", p)) for p in study.PRESET_NAMES
+        p: claims.figure5_table(_run_dirs(frame, vs, "collision", p)) for p in design.PRESET_NAMES
     }
     first = _rrl.Network.load(_run_dirs(frame, vs, "collision", "paper")[0] / "network.rrl")
     detectors = plots.feature_table_markdown(plots.feature_table(first.state()))
@@ -74,7 +73,7 @@ def write_results(
     return doc
 
 
-def _run_dirs(frame: pd.DataFrame, vs: list[study.Variant], exp: str, preset: str) -> list[Path]:
+def _run_dirs(frame: pd.DataFrame, vs: list[design.Variant], exp: str, preset: str) -> list[Path]:
     key = next(
         v.key
         for v in vs
@@ -87,12 +86,12 @@ def _run_dirs(frame: pd.DataFrame, vs: list[study.Variant], exp: str, preset: st
 
 
 def _figures(
-    m: pd.DataFrame, mm: pd.DataFrame, frame: pd.DataFrame, vs: list[study.Variant], figs: Path
+    m: pd.DataFrame, mm: pd.DataFrame, frame: pd.DataFrame, vs: list[design.Variant], figs: Path
 ) -> dict[str, str]:
     out: dict[str, str] = {}
     for exp in EXPERIMENTS:
         parts = []
-        for p in study.PRESET_NAMES:
+        for p in design.PRESET_NAMES:
             for d in _run_dirs(frame, vs, exp, p):
                 metrics = pd.read_parquet(
                     d / "metrics.parquet", columns=["step", "reward", "r_internal"]
@@ -112,7 +111,7 @@ def _figures(
         study_plots.sensitivity(m, exp, col, figs / f"sensitivity_{exp}.png")
         out[f"sensitivity_{exp}"] = f"sensitivity_{exp}.png"
         table = pd.concat(
-            [_main_runs(m, exp, p).assign(method=f"rrl, {p}") for p in study.PRESET_NAMES] + [mm]
+            [_main_runs(m, exp, p).assign(method=f"rrl, {p}") for p in design.PRESET_NAMES] + [mm]
         )
         study_plots.methods(table, exp, figs / f"methods_{exp}.png")
         out[f"methods_{exp}"] = f"methods_{exp}.png"
@@ -163,9 +162,9 @@ def _document(
     ]
     for exp in EXPERIMENTS:
         parts.append(f"![{exp}](figures/{figures[f'curves_{exp}']})")
-    for p in study.PRESET_NAMES:
+    for p in design.PRESET_NAMES:
         parts += [f"## Policies 1, 2, 3A, 3B side by side (`{p}`)", markdown(policies_table(m, p))]
-    for p in study.PRESET_NAMES:
+    for p in design.PRESET_NAMES:
         parts += [
             f"## Figure 5 across seeds (`{p}`, policy 3B)",
             "Each seed's final network is put in each situation of the paper's Figure 5 "
@@ -187,10 +186,10 @@ def _document(
         parts.append(f"![sensitivity {exp}](figures/{figures[f'sensitivity_{exp}']})")
     parts += [
         "## Tuned: a setting that reaches the paper's exploration result",
-        f"`experiments/exploration-tuned.toml`: {study.TUNED_LABEL}. The geometry was "
+        f"`experiments/exploration-tuned.toml`: {design.TUNED_LABEL}. The geometry was "
         "picked from a handful of combinations of the sweep's best single settings, "
         "judged on seeds 0-19; the numbers below are from the held-out seeds "
-        f"{study.HELD_OUT[0]}-{study.HELD_OUT[-1]}.",
+        f"{design.HELD_OUT[0]}-{design.HELD_OUT[-1]}.",
         markdown(group_table(m, mm, "tuned")),
         markdown(tuned_claims(m)),
     ]

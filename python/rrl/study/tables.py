@@ -7,8 +7,7 @@ from __future__ import annotations
 import pandas as pd
 
 from .. import analysis
-from . import claims
-from . import design as study
+from . import claims, design
 from .claims import fmt_iqm, fmt_steps
 
 EXPERIMENTS = ("collision", "exploration")
@@ -45,7 +44,7 @@ def _main_runs(m: pd.DataFrame, experiment: str, preset: str) -> pd.DataFrame:
 def headline(m: pd.DataFrame, mm: pd.DataFrame, experiment: str) -> pd.DataFrame:
     """rrl with both presets, then every other method, on one experiment."""
     rows = [
-        _summary(_main_runs(m, experiment, p), f"rrl, `{p}` preset") for p in study.PRESET_NAMES
+        _summary(_main_runs(m, experiment, p), f"rrl, `{p}` preset") for p in design.PRESET_NAMES
     ]
     tuned = m[(m["group"] == "tuned") & (m["experiment"] == experiment)]
     if len(tuned):
@@ -62,7 +61,7 @@ def claims_table(m: pd.DataFrame) -> pd.DataFrame:
     for c in claims.CLAIMS:
         row = {"exp.": c.experiment, "claim": c.claim, "paper": c.paper, "rule": c.rule}
         exp = "collision" if c.experiment == "1" else "exploration"
-        for p in study.PRESET_NAMES:
+        for p in design.PRESET_NAMES:
             every = m[(m["group"] == "reproduction") & (m["preset"] == p)]
             ours, ok = c.measure(_main_runs(m, exp, p), every)
             verdict = "" if ok is None else (" — matched" if ok else " — **not matched**")
@@ -92,7 +91,7 @@ def preset_claims(m: pd.DataFrame, preset: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def curves_table(m: pd.DataFrame, presets: tuple[str, ...] = study.PRESET_NAMES) -> pd.DataFrame:
+def curves_table(m: pd.DataFrame, presets: tuple[str, ...] = design.PRESET_NAMES) -> pd.DataFrame:
     """IQM [95% CI] of the reward and hit rate over the 100 steps ending at each checkpoint."""
     rows = []
     for exp in EXPERIMENTS:
@@ -129,7 +128,7 @@ def group_table(m: pd.DataFrame, mm: pd.DataFrame, group: str) -> pd.DataFrame:
     """Ablations or arenas: every variant, per experiment and preset."""
     rows = []
     for exp in EXPERIMENTS:
-        for p in study.PRESET_NAMES:
+        for p in design.PRESET_NAMES:
             d = m[(m["group"] == group) & (m["experiment"] == exp) & (m["preset"] == p)]
             for label in dict.fromkeys(d["variant"]):
                 s = _summary(d[d["variant"] == label], label)
