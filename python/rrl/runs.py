@@ -3,7 +3,7 @@
 ``rrl.run("experiments/collision.toml", seed=0, steps=2000)`` resolves the config,
 builds the world and the network, and runs sense → network step → act → teacher for
 ``steps`` control steps entirely in Rust (``rrl._rrl.run_loop``, no Python per step).
-A teacher written as a Python callable takes the opt-in Python loop below instead,
+A teacher written as a Python callable takes the opt-in Python loop of :mod:`rrl.python_teacher`,
 which reads the same way and is about ten times slower.
 
 A run directory holds the resolved config (``config.json``), the metrics
@@ -21,10 +21,8 @@ from someone else runs no code of theirs.
 
 from __future__ import annotations
 
-import importlib
 import io
 import json
-import numbers
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -36,8 +34,9 @@ import numpy.typing as npt
 import pandas as pd
 
 from . import _rrl, analysis, run_folder
-from .errors import InvalidConfig, InvalidInput, InvalidRun, RrlError
+from .errors import InvalidConfig, InvalidRun, RrlError
 from .experiment import ExperimentConfig, load_config
+from .python_teacher import PythonTeacher, import_teacher, python_loop
 
 __all__ = ["Run", "load", "read_metrics", "run"]
 
@@ -59,8 +58,6 @@ COLUMNS = (
     "episode",
     "n_winners",
 )
-
-PythonTeacher = Callable[[int, _rrl.Reading], float]
 
 
 def world_seed(seed: int) -> int:
@@ -172,14 +169,14 @@ def run(
     world = _rrl.World(cfg.arena_spec(), seed=world_seed(cfg.seed), **cfg.car.keywords())
     net = _rrl.Network(seed=cfg.seed, **cfg.network_keywords())
     # Imported last, once everything else is checked and built.
-    python_teacher = teacher or _import_teacher(cfg.teacher.python)
+    python_teacher = teacher or import_teacher(cfg.teacher.python)
     t0 = time.perf_counter()
     if python_teacher is None:
         log = _rrl.run_loop(
             world, net, cfg.teacher.schedule(), cfg.steps, cfg.episode_steps, cfg.record_g
         )
     else:
-        log = _python_loop(world, net, python_teacher, cfg)
+        log = python_loop(world, net, python_teacher, cfg)
     wall = time.perf_counter() - t0
     g = log.pop("g", None)
     return Run(cfg, _frame(log), net, g if cfg.record_g else None, wall)
@@ -204,79 +201,6 @@ def _frame(log: dict[str, Any]) -> pd.DataFrame:
     for k in ("stage", "episode", "n_winners"):
         cols[k] = np.asarray(log[k], np.int64)
     return pd.DataFrame(cols, columns=list(COLUMNS))
-
-
-def _import_teacher(spec: str | None) -> PythonTeacher | None:
-    if spec is None:
-        return None
-    module, _, name = spec.partition(":")
-    if not module or not name:
-        raise InvalidConfig(f"teacher.python must be `module:function`, got {spec!r}")
-    try:
-        fn = getattr(importlib.import_module(module), name)
-    except (ImportError, AttributeError) as e:
-        raise InvalidConfig(f"teacher.python {spec!r} cannot be imported: {e}") from None
-    if not callable(fn):
-        raise InvalidConfig(f"teacher.python {spec!r} is not callable")
-    return fn  # type: ignore[no-any-return]
-
-
-def _python_loop(
-    world: _rrl.World, net: _rrl.Network, teacher: PythonTeacher, cfg: ExperimentConfig
-) -> dict[str, Any]:
-    """The same closed loop as the Rust one, step by step in Python."""
-    keys = ("reward", "r_internal", "prediction", "action", "hit", "bumper_front")
-    log: dict[str, list[Any]] = {k: [] for k in (*keys, "bumper_rear", "x", "y", "heading")}
-    log.update(sonar=[], stage=[], episode=[], n_winners=[])
-    x = world.encode()
-    reward: float | None = None
-    episode = 0
-    for t in range(cfg.steps):
-        if cfg.episode_steps and t > 0 and t % cfg.episode_steps == 0:
-            episode += 1
-            world.reset()
-            x = world.encode()
-            net.reset_traces()
-            reward = None
-        action = net.step(x, reward)
-        report = net.last_step()
-        out = world.step(action)
-        reward = _teacher_reward(teacher(action, out.reading), t)
-        px, py, heading = out.pose
-        for k, v in (
-            ("reward", reward),
-            ("r_internal", report["r_internal"]),
-            ("prediction", report["prediction"]),
-            ("action", action),
-            ("hit", out.hit),
-            ("bumper_front", out.bumper_front),
-            ("bumper_rear", out.bumper_rear),
-            ("x", px),
-            ("y", py),
-            ("heading", heading),
-            ("stage", 0),
-            ("episode", episode),
-            ("n_winners", int(report["winners"].sum())),
-        ):
-            log[k].append(v)
-        log["sonar"].extend(out.reading.sonar)
-        x = world.encode()
-    return log
-
-
-def _teacher_reward(r: object, t: int) -> float:
-    """A Python teacher's R: any real number (numpy's too), finite and within the
-    network's bound; anything else is refused naming the step."""
-    bound = 1e6  # rrl_core::MAX_REWARD: the network refuses larger rewards
-    if isinstance(r, bool | np.bool_) or not isinstance(r, numbers.Real):
-        raise InvalidInput(f"the Python teacher returned {r!r} at step {t}; expected a number")
-    value = float(r)
-    if not np.isfinite(value) or abs(value) > bound:
-        raise InvalidInput(
-            f"the Python teacher returned {r!r} at step {t}; expected a finite number "
-            "of magnitude at most 1e6"
-        )
-    return value
 
 
 def load(path: str | Path) -> Run:
