@@ -136,7 +136,7 @@ def _document(
         f"Every number below comes from runs of seeds 0-{seeds - 1}, each {steps} control "
         "steps of online learning in the paper's 6 m x 4 m `room` unless said otherwise. "
         "Aggregates: the interquartile mean (IQM) over seeds with a 95% percentile "
-        "bootstrap interval (rliable's method); steps until an event: the median over "
+        "bootstrap interval (`rrl.analysis.stats`); steps until an event: the median over "
         "seeds, a seed that never gets there counted as infinitely late, and how many "
         "seeds get there. Competence: a hit rate below 2% over a 100-step window. Final: "
         "the last 200 steps. Wall time per step: median over runs, whole closed loop "
