@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrow, Rectangle
 
 import rrl
-from rrl.plots._arena import _draw_arena
+from rrl.plots import draw_arena
 
 SEEDS = (0, 1, 2, 3)
 """Which draws of each family the figure shows (all are tuning seeds)."""
@@ -36,7 +36,7 @@ def draw(path: Path = OUT) -> Path:
         for col, seed in enumerate(SEEDS):
             ax = fig.axes[row * len(SEEDS) + col]
             arena = rrl.arenas.family(name, seed)
-            _draw_arena(ax, arena.obstacles(), arena.bounds)
+            draw_arena(ax, arena)
             cells = arena.free_cells(0.5)
             ax.scatter(cells[:, 0], cells[:, 1], s=2, color="#4c78a8", alpha=0.35, zorder=1)
             for start in arena.starts():

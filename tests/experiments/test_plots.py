@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 from matplotlib.image import imread
 from PIL import Image
 
+import rrl
 from rrl import plots
 
 BOUNDS = ((0.0, 0.0), (6.0, 4.0))
@@ -320,3 +321,13 @@ def test_the_study_figures_draw_one_panel_per_axis_and_one_bar_per_method(
     assert labels == ["rrl", "random policy"]
     bars = [p.get_width() for p in fig.axes[0].patches]
     assert bars == pytest.approx([0.02, 0.3])
+
+
+def test_draw_arena_draws_a_shipped_arena_and_names_missing_bounds() -> None:
+    fig = Figure()
+    ax = fig.subplots()
+    plots.draw_arena(ax, rrl.Arena.builtin("lab"))
+    assert ax.patches, "no obstacle or bounds drawn"
+    assert ax.get_aspect() == 1.0
+    with pytest.raises(rrl.InvalidArena, match="bounds"):
+        plots.draw_arena(ax, [{"kind": "circle", "centre": (1.0, 1.0), "radius": 0.1}])

@@ -36,6 +36,7 @@ from typing import Any
 import numpy.typing as npt
 import pandas as pd
 
+from ._arena import draw_arena
 from ._common import ACTION_LABELS, ACTION_NAMES, SONARS, Bounds, _one_run
 from ._common import FloatArray as FloatArray  # type aliases, still importable from here
 from ._common import PathArg as PathArg
@@ -50,6 +51,7 @@ __all__ = [
     "action_frequencies",
     "activity_raster",
     "animate",
+    "draw_arena",
     "feature_table",
     "feature_table_markdown",
     "input_names",

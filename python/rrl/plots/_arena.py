@@ -12,6 +12,7 @@ from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
+from ..errors import InvalidArena
 from ._common import _ACTUAL_COLOUR, _HIT_COLOUR, Bounds, FloatArray
 
 _LAYER_STYLE: dict[str, dict[str, Any]] = {
@@ -59,6 +60,18 @@ def _rectangle(centre: npt.ArrayLike, angle: float, length: float, width: float)
     c, s = np.cos(angle), np.sin(angle)
     corners: FloatArray = local @ np.array([[c, s], [-s, c]]) + np.asarray(centre)
     return corners
+
+
+def draw_arena(ax: Axes, arena: Any, bounds: Bounds | None = None) -> None:
+    """Draw an arena (an :class:`rrl.Arena`, a dict with ``obstacles`` and ``bounds``, or
+    a list of obstacle dicts with ``bounds`` given) on ``ax``: obstacles by layer, the
+    bounds dotted, equal axes."""
+    if bounds is None and not (
+        (isinstance(arena, Mapping) and "bounds" in arena) or hasattr(arena, "bounds")
+    ):
+        raise InvalidArena("draw_arena: a list of obstacles needs its bounds (bounds=...)")
+    obstacles, limits = _arena(arena, bounds, pd.DataFrame())
+    _draw_arena(ax, obstacles, limits)
 
 
 def _draw_arena(ax: Axes, obstacles: Sequence[Mapping[str, Any]], bounds: Bounds) -> None:
