@@ -28,31 +28,17 @@
 
 extern crate alloc;
 
-mod activation;
-mod blocks;
 #[cfg(feature = "checkpoint")]
 pub mod checkpoint;
 pub mod coding;
 mod config;
-mod deferred;
-mod eligibility;
 mod error;
-mod learn_scratch;
-mod lwta;
+mod kernel;
 mod memory;
 mod network;
-mod output;
-mod packed;
-#[cfg(target_arch = "x86_64")]
-mod packed_avx512;
-mod predictor;
-mod projection;
 mod rng;
-mod simd;
-mod solidification;
+mod rule;
 mod state;
-mod synapses;
-mod view;
 
 pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
 
@@ -78,10 +64,10 @@ pub const MAX_INTERNAL: f32 = 1e9;
 /// |R| ≤ [`MAX_REWARD`], an ordinary next step stays far inside that bound.
 pub const MAX_PREDICTION: f32 = 1e8;
 pub use error::Error;
+pub use kernel::synapses::Layout;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;
 pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};
-pub use synapses::Layout;
 
 /// Action indices of MODEL.md §3: `{Left, Straight, Right} × {Forward, Reverse}`.
 pub mod actions {

@@ -3,9 +3,11 @@
 
 use alloc::vec::Vec;
 
-use crate::lwta::{self, WindowScratch};
+use crate::kernel::learn_scratch::LearnScratch;
 use crate::memory::{FEATURES, filled};
-use crate::{Error, NetworkConfig, NetworkState, learn_scratch, projection, solidification};
+use crate::rule::lwta::{self, WindowScratch};
+use crate::rule::{projection, solidification};
+use crate::{Error, NetworkConfig, NetworkState};
 
 /// What one step computed: the action and every intermediate a user may log.
 /// The slices borrow the network's buffers, so a step allocates nothing.
@@ -42,9 +44,9 @@ pub(super) struct Scratch {
     pub(super) tmp: Vec<f32>,
     /// Random bits of the feature noise.
     pub(super) bits: Vec<u32>,
-    /// Scratch of the W update; holds 1/s_j from step 7.4 until step 9.
-    pub(super) learn_in: learn_scratch::LearnScratch,
-    pub(super) learn_out: learn_scratch::LearnScratch,
+    /// Scratch of the W' update (W's is in `kernel::deferred::Deferred`, which keeps
+    /// its 1/s_j for the next step).
+    pub(super) learn_out: LearnScratch,
     pub(super) window: WindowScratch,
     /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
     pub(super) modulation: Vec<f32>,
@@ -75,8 +77,7 @@ impl Scratch {
             votes: filled(0.0, cfg.n_actions, "n_actions")?,
             tmp: filled(0.0, n, FEATURES)?,
             bits: filled(0, n, FEATURES)?,
-            learn_in: learn_scratch::LearnScratch::new(n)?,
-            learn_out: learn_scratch::LearnScratch::new(n)?,
+            learn_out: LearnScratch::new(n)?,
             window: WindowScratch::new(n, r_max)?,
             modulation: filled(1.0, n, FEATURES)?,
             pred_w_new: filled(0.0, n, FEATURES)?,

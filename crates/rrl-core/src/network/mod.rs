@@ -8,14 +8,13 @@ use buffers::Scratch;
 pub use buffers::StepReport;
 use step::StepBody;
 
-use crate::deferred::Deferred;
+use crate::kernel::simd::Kernel;
+use crate::kernel::synapses::Layout;
+use crate::kernel::view::StateView;
+use crate::kernel::weights::Weights;
 use crate::memory::{self, SYNAPSES_IN, SYNAPSES_OUT};
-use crate::output::Output;
-use crate::projection;
 use crate::rng::NoiseRng;
-use crate::simd::Kernel;
-use crate::synapses::{Layout, Synapses};
-use crate::view::StateView;
+use crate::rule::projection;
 use crate::{Error, MAX_INPUT, MAX_REWARD, NetworkConfig, NetworkState};
 use alloc::vec::Vec;
 
@@ -23,14 +22,10 @@ use alloc::vec::Vec;
 pub struct Network {
     config: NetworkConfig,
     /// MODEL.md §1.1's state; its `w_in`, `elig_in`, `w_out` and `elig_out` are written
-    /// back from `synapses` and `output` when the state is read.
+    /// back from `weights` when the state is read.
     view: StateView,
-    /// W and e as the step keeps them (dense blocks or packed, `synapses`).
-    synapses: Synapses,
-    /// What the last step left to apply to `synapses` (eq. 12's scale, eq. 14).
-    deferred: Deferred,
-    /// W' and e' as the step keeps them (action-major).
-    output: Output,
+    /// W, e, W', e' as the step keeps them, with the work the last step deferred.
+    weights: Weights,
     rng: NoiseRng,
     kappa: f32,
     kappa_out: f32,
@@ -84,21 +79,12 @@ impl Network {
     ) -> Result<Self, Error> {
         let mut scratch = Scratch::new(&config)?;
         scratch.derive(&config, &state);
-        let output = Output::from_dense(
-            &state.w_out,
-            &state.elig_out,
-            &state.mask_out,
-            config.n_features,
-        )?;
-        let n_in = config.n_inputs;
         Ok(Self {
-            synapses: Synapses::new(&state.w_in, &state.elig_in, &state.mask_in, n_in, kernel)?,
-            deferred: Deferred::new(n_in)?,
+            weights: Weights::from_state(&config, &state, kernel, None)?,
             kappa: config.kappa(),
             kappa_out: config.kappa_out(),
             config,
             view: StateView::stale(without_step_copies(state)),
-            output,
             rng,
             r_internal: 0.0,
             prediction: 0.0,
@@ -121,9 +107,7 @@ impl Network {
     #[cfg(test)]
     pub(crate) fn with_layout(mut self, layout: Layout) -> Self {
         let s = self.state().clone();
-        let n_in = self.config.n_inputs;
-        self.synapses = Synapses::new_in(layout, &s.w_in, &s.elig_in, &s.mask_in, n_in).unwrap();
-        self.deferred = Deferred::new(n_in).unwrap();
+        self.weights = Weights::from_state(&self.config, &s, self.kernel, Some(layout)).unwrap();
         self
     }
 
@@ -132,52 +116,40 @@ impl Network {
         &self.config
     }
 
-    /// The state, under MODEL.md §1.1's names. The first read after a step writes MODEL.md §1.1's
-    /// dense W, e, W', e' back from the step's layouts (allocating them on the first
-    /// read of all); [`Network::try_state`] returns `TooLarge` where this would abort
-    /// because that memory cannot be had.
+    /// The state, under MODEL.md §1.1's names. The first read after a step writes MODEL.md
+    /// §1.1's dense W, e, W', e' back from the step's layouts (allocating them on the
+    /// first read of all); [`Network::try_state`] returns `TooLarge` where this would
+    /// abort because that memory cannot be had.
     pub fn state(&self) -> &NetworkState {
-        let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
-        let refreshed = self.view.try_get(|s| {
-            s.w_in.resize(syn_in, 0.0);
-            s.elig_in.resize(syn_in, 0.0);
-            s.w_out.resize(syn_out, 0.0);
-            s.elig_out.resize(syn_out, 0.0);
-            self.write_back(s);
-            Ok::<(), core::convert::Infallible>(())
-        });
-        match refreshed {
+        match self.view.try_get(|s| self.refresh(s, false)) {
             Ok(s) => s,
+            Err(_) => unreachable!("an infallible refresh failed"),
         }
     }
 
     /// [`Network::state`], or `TooLarge` when MODEL.md §1.1's dense arrays cannot be
     /// allocated (the network is unchanged then, and a later read tries again).
     pub fn try_state(&self) -> Result<&NetworkState, Error> {
-        let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
-        self.view.try_get(|s| {
-            for (v, n, what) in [
-                (&mut s.w_in, syn_in, SYNAPSES_IN),
-                (&mut s.elig_in, syn_in, SYNAPSES_IN),
-                (&mut s.w_out, syn_out, SYNAPSES_OUT),
-                (&mut s.elig_out, syn_out, SYNAPSES_OUT),
-            ] {
-                memory::reserve(v, n.saturating_sub(v.len()), what)?;
-                v.resize(n, 0.0);
-            }
-            self.write_back(s);
-            Ok(())
-        })
+        self.view.try_get(|s| self.refresh(s, true))
     }
 
-    /// Writes the step's W, e (with what the last step deferred), W' and e' into the
-    /// dense arrays of `s`, which have their MODEL.md §1.1 sizes.
-    fn write_back(&self, s: &mut NetworkState) {
-        let (d, inv) = (&self.deferred, self.scratch.learn_in.inverse());
-        let (inv, trace) = (d.scale.then_some(inv), d.pending_trace(&s.g, self.kappa));
-        self.synapses
-            .write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
-        self.output.to_dense(&mut s.w_out, &mut s.elig_out);
+    /// Sizes the dense W, e, W', e' of `s` (reserving them fallibly when `fallible`,
+    /// which is then the only way this fails) and writes them from `weights`.
+    fn refresh(&self, s: &mut NetworkState, fallible: bool) -> Result<(), Error> {
+        let (syn_in, syn_out) = (self.config.n_synapses_in(), self.config.n_synapses_out());
+        for (v, n, what) in [
+            (&mut s.w_in, syn_in, SYNAPSES_IN),
+            (&mut s.elig_in, syn_in, SYNAPSES_IN),
+            (&mut s.w_out, syn_out, SYNAPSES_OUT),
+            (&mut s.elig_out, syn_out, SYNAPSES_OUT),
+        ] {
+            if fallible {
+                memory::reserve(v, n.saturating_sub(v.len()), what)?;
+            }
+            v.resize(n, 0.0);
+        }
+        self.weights.write_dense(s, self.kappa);
+        Ok(())
     }
 
     /// An independent copy that continues exactly as this network would (as `clone`),
@@ -200,15 +172,10 @@ impl Network {
     /// Replace the state after checking its shapes and invariants; on error nothing changes.
     pub fn set_state(&mut self, state: NetworkState) -> Result<(), Error> {
         state.validate(&self.config)?;
-        let (n_in, n_feat) = (self.config.n_inputs, self.config.n_features);
-        let (w, e, mask) = (&state.w_out, &state.elig_out, &state.mask_out);
-        let output = Output::from_dense(w, e, mask, n_feat)?;
-        let (w, e, mask) = (&state.w_in, &state.elig_in, &state.mask_in);
-        let synapses = Synapses::new(w, e, mask, n_in, self.kernel)?;
-        let deferred = Deferred::new(n_in)?;
+        let weights = Weights::from_state(&self.config, &state, self.kernel, None)?;
         // Nothing below can fail.
         self.scratch.derive(&self.config, &state);
-        (self.output, self.synapses, self.deferred) = (output, synapses, deferred);
+        self.weights = weights;
         self.view = StateView::stale(without_step_copies(state));
         self.reported = false; // the last report described the old state
         Ok(())
@@ -221,7 +188,7 @@ impl Network {
 
     /// How W and e are stored (chosen at construction; results never depend on it).
     pub fn layout(&self) -> Layout {
-        self.synapses.layout()
+        self.weights.synapses.layout()
     }
 
     /// The noise generator (its state travels with checkpoints).
@@ -238,9 +205,7 @@ impl Network {
     pub fn reset_traces(&mut self) {
         // Both layouts of e and e' become 0, so the dense ones stay as current as they were.
         self.view.get_mut_fresh().reset_traces();
-        self.synapses.reset_traces();
-        self.deferred.trace = false; // e is 0 now; W's pending scale stays
-        self.output.reset_traces();
+        self.weights.reset_traces();
         self.scratch.n_active_prev = 0;
     }
 
@@ -257,7 +222,7 @@ impl Network {
         }
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
-        if let Err(e) = self.kernel.run(StepBody(self, inputs, reward, true)) {
+        if let Err(e) = self.kernel.run(StepBody::learn(self, inputs, reward)) {
             self.rng = rng_before;
             self.reported = false; // the step buffers may hold a partial step
             return Err(e);
@@ -270,7 +235,7 @@ impl Network {
     pub fn act(&mut self, inputs: &[f32]) -> Result<StepReport<'_>, Error> {
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
-        if let Err(e) = self.kernel.run(StepBody(self, inputs, 0.0, false)) {
+        if let Err(e) = self.kernel.run(StepBody::act(self, inputs)) {
             self.rng = rng_before;
             self.reported = false; // the step buffers may hold a partial step
             return Err(e);
@@ -357,9 +322,7 @@ impl Clone for Network {
         Self {
             config: self.config,
             view: StateView::new(self.state().clone()),
-            synapses: self.synapses.clone(),
-            deferred: self.deferred.clone(),
-            output: self.output.clone(),
+            weights: self.weights.clone(),
             rng: self.rng.clone(),
             kappa: self.kappa,
             kappa_out: self.kappa_out,

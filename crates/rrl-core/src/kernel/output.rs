@@ -6,15 +6,16 @@
 //! transposed, `[n_act, n_feat]`, the same shape as W's `[n_in, n_feat]`. Row j of W'
 //! is column j here, so eq. 13's row sum `Σ_k W'_jk` is accumulated over k in the
 //! same order as before, and every result is bit-identical to the feature-major
-//! loops; the passes of W (`projection::learn_in`, `normalize_in`) serve both. The
+//! loops; the passes of W (`dense::learn_in`, `normalize_in`) serve both. The
 //! dense layout is written back only when the state is read (`view`).
 
 use alloc::vec::Vec;
 
-use crate::blocks::{Blocked, L, load};
-use crate::eligibility::flush;
-use crate::learn_scratch::LearnScratch;
-use crate::projection;
+use crate::kernel::blocks::{BLOCK_FEATURES, Blocked, load};
+use crate::kernel::dense;
+use crate::kernel::learn_scratch::LearnScratch;
+use crate::rule::eligibility;
+use crate::rule::projection::accumulate;
 use crate::{Error, memory};
 
 /// W'ᵀ, e'ᵀ and the mask, `[n_act, n_feat]`.
@@ -91,7 +92,7 @@ impl Output {
                 for &j in act {
                     let j = j as usize;
                     for (k, ak) in a.iter_mut().enumerate() {
-                        *ak += self.w.at(k, j) * g[j];
+                        *ak = accumulate(*ak, self.w.at(k, j), g[j]); // eq. 4
                     }
                 }
             }
@@ -106,11 +107,11 @@ impl Output {
         for &j in act {
             let j = j as usize;
             let gj = g.get(j).copied().unwrap_or(0.0);
-            let Some(col) = self.w.column_blocks(j / L).first_chunk::<K>() else {
+            let Some(col) = self.w.column_blocks(j / BLOCK_FEATURES).first_chunk::<K>() else {
                 continue; // not reached: the column has K rows
             };
             for (ak, blk) in acc.iter_mut().zip(col) {
-                *ak += blk.0[j % L] * gj;
+                *ak = accumulate(*ak, blk.0[j % BLOCK_FEATURES], gj); // eq. 4
             }
         }
         a.copy_from_slice(&acc);
@@ -118,33 +119,39 @@ impl Output {
 
     /// Eq. 25 then eq. 13: `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row of
     /// W' (column here) divided by its sum; a row summing to 0 is reset to `1/b'_j` on
-    /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`projection`).
+    /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`dense`).
     #[inline(always)]
-    pub(crate) fn learn(&mut self, m: &[f32], alpha_r: f32, fan: &[u32], sc: &mut LearnScratch) {
-        let empty =
-            projection::learn_in(&mut self.w, &mut self.e, None, self.clean, m, alpha_r, sc);
-        projection::normalize_in(&mut self.w, &self.mask, fan, sc, empty);
+    pub(crate) fn learn(
+        &mut self,
+        m: &[f32],
+        alpha_r: f32,
+        fan: &[u32],
+        scratch: &mut LearnScratch,
+    ) {
+        let (w, e) = (&mut self.w, &mut self.e);
+        let empty = dense::learn_in(w, e, None, self.clean, m, alpha_r, scratch);
+        dense::normalize_in(w, &self.mask, fan, scratch, empty);
     }
 
-    /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'),
-    /// evaluated as `κ'·e' + ((1-κ')·G_j)·W'_jk` on the action's row and as `κ'·e'` on
-    /// the others, where the second term is exactly 0.
+    /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'):
+    /// `rule::eligibility::trace` with `c = 1-κ'` on the action's row, and
+    /// `rule::eligibility::decay` on the others, where the second term is exactly 0.
     #[inline(always)]
     pub(crate) fn trace(&mut self, g: &[f32], action: usize, kappa: f32) {
         self.clean = true;
-        let one_minus = 1.0 - kappa;
+        let one_minus = eligibility::input_factor(kappa, 1.0); // 1-κ′
         for b in 0..self.e.nb() {
-            let gb: [f32; L] = load(g, b);
+            let gb: [f32; BLOCK_FEATURES] = load(g, b);
             for k in 0..self.e.rows() {
                 let e = self.e.block_mut(k, b);
                 if k == action {
                     let w = self.w.block(k, b);
-                    for l in 0..L {
-                        e[l] = flush(kappa * e[l] + one_minus * gb[l] * w[l]);
+                    for l in 0..BLOCK_FEATURES {
+                        e[l] = eligibility::trace(e[l], one_minus, gb[l], w[l], kappa);
                     }
                 } else {
                     for el in e.iter_mut() {
-                        *el = flush(kappa * *el);
+                        *el = eligibility::decay(*el, kappa);
                     }
                 }
             }

@@ -1,15 +1,17 @@
 //! The scratch of eq. 24-25's passes (`LearnScratch`): the rates a_j = (α·R')·M_j, the
 //! cut-offs that keep f32 subnormals out of the products, and the column sums with
-//! their reciprocals (eq. 12-13). The dense passes (`projection`), the packed ones
+//! their reciprocals (eq. 12-13), each computed by its function in `rule::hebbian`.
+//! The dense passes (`dense`), the packed ones
 //! (`packed`, `packed_avx512`) and W' (`output`) share it.
 
 use alloc::vec::Vec;
 
-use crate::blocks::{L, blocks_for};
-use crate::eligibility::TRACE_FLOOR;
+use crate::kernel::blocks::{BLOCK_FEATURES, blocks_for};
+use crate::rule::eligibility::TRACE_FLOOR;
+use crate::rule::hebbian::{LARGE_RATE, cutoff, rate, reciprocal};
 use crate::{Error, memory};
 
-/// Per-feature scratch of `projection::learn_in`, padded to whole blocks (the padding stays 0,
+/// Per-feature scratch of `dense::learn_in`, padded to whole blocks (the padding stays 0,
 /// so blocks are copied whole).
 #[derive(Debug, Clone)]
 pub(crate) struct LearnScratch {
@@ -29,7 +31,7 @@ pub(crate) struct LearnScratch {
 
 impl LearnScratch {
     pub(crate) fn new(n_feat: usize) -> Result<Self, Error> {
-        let padded = blocks_for(n_feat) * L;
+        let padded = blocks_for(n_feat) * BLOCK_FEATURES;
         let zeros = || memory::filled(0.0, padded, memory::FEATURES);
         Ok(Self {
             rate: zeros()?,
@@ -52,7 +54,7 @@ impl LearnScratch {
         &self.rate
     }
 
-    /// The cut-offs of [`significant`], after [`LearnScratch::prepare`].
+    /// The cut-offs of `rule::hebbian::significant`, after [`LearnScratch::prepare`].
     pub(crate) fn cut(&self) -> &[f32] {
         &self.cut
     }
@@ -62,12 +64,12 @@ impl LearnScratch {
         &mut self.colsum
     }
 
-    /// Whether a block with these cut-offs may skip the cut-off of [`significant`]: e is
+    /// Whether a block with these cut-offs may skip `rule::hebbian::significant`: e is
     /// clean and every cut-off is at most 2^-100, so `significant(e, cut)` is `e` (see
-    /// `projection::learn_block`). Always true when [`LearnScratch::prepare`] found every
+    /// `dense::learn_block`). Always true when [`LearnScratch::prepare`] found every
     /// rate large, and then the cut-offs are not even computed.
     #[inline(always)]
-    pub(crate) fn skips_cut(&self, cut: &[f32]) -> bool {
+    pub(crate) fn may_skip_cutoff(&self, cut: &[f32]) -> bool {
         self.no_cut || self.clean && cut.iter().all(|&c| c <= TRACE_FLOOR)
     }
 
@@ -79,42 +81,24 @@ impl LearnScratch {
     pub(crate) fn prepare(&mut self, m: &[f32], alpha_r: f32, clean: bool) {
         let mut large = true;
         for (a, &mj) in self.rate.iter_mut().zip(m) {
-            *a = alpha_r * mj;
+            *a = rate(alpha_r, mj); // eq. 24
             large &= a.abs() >= LARGE_RATE;
         }
         self.clean = clean;
         self.no_cut = clean && large;
         if !self.no_cut {
             for (c, &a) in self.cut.iter_mut().zip(&self.rate[..self.n]) {
-                *c = SUBNORMAL / a.abs(); // +inf when a_j = 0: every e is then insignificant
+                *c = cutoff(a);
             }
         }
     }
 }
 
-/// The smallest normal f32, 2^-126.
-const SUBNORMAL: f32 = f32::MIN_POSITIVE;
-
-/// 2^-26: a rate at least this large has a cut-off of at most 2^-100.
-const LARGE_RATE: f32 = f32::from_bits((127 - 26) << 23);
-
-/// `e`, or 0 when `|a·e|` would be below 2^-126 (`cut = 2^-126/|a|`).
-///
-/// Such a product cannot change a stored weight: weights are 0 or at least 2^-100
-/// (see `flush`), and adding less than 2^-126 to a weight of 2^-100 or more rounds back
-/// to it, while a product added to 0 stays below the flush level. Masking the factor
-/// before the multiply keeps subnormals (slow on x86) out of the loop without
-/// changing any result. (A padding lane has `cut = 0` and `e = 0`, and stays 0.)
+/// The reciprocals of the column sums a pass left in `scratch`; returns whether a
+/// column summed to 0 (its inverse is then 0).
 #[inline(always)]
-pub(crate) fn significant(e: f32, cut: f32) -> f32 {
-    if e.abs() < cut { 0.0 } else { e }
-}
-
-/// The reciprocals of the column sums a pass left in `sc`; returns whether a column
-/// summed to 0 (its inverse is then 0).
-#[inline(always)]
-pub(crate) fn finish(sc: &mut LearnScratch) -> bool {
-    invert(&mut sc.colsum[..sc.n])
+pub(crate) fn finish(scratch: &mut LearnScratch) -> bool {
+    invert(&mut scratch.colsum[..scratch.n])
 }
 
 /// `s ← 1/s` in place (0 stays 0); returns whether any `s` was 0.
@@ -123,7 +107,7 @@ fn invert(sums: &mut [f32]) -> bool {
     let mut any_zero = false;
     for s in sums.iter_mut() {
         any_zero |= *s == 0.0;
-        *s = if *s == 0.0 { 0.0 } else { 1.0 / *s };
+        *s = reciprocal(*s); // eq. 12
     }
     any_zero
 }

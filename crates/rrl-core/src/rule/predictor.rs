@@ -1,4 +1,8 @@
-//! The reinforcement predictor: a linear TD(υ) learner on G (Appendix B, eq. 18-20).
+//! The reinforcement predictor: a linear TD(υ) learner on G (Appendix B, eq. 18-20;
+//! MODEL.md §1.2 steps 6, 7.1-7.2, 10-11).
+
+use super::eligibility::flush;
+use super::projection::accumulate;
 
 /// B.7: `P(x) = G·W̄`, summed in feature order over the active features `act` (the
 /// non-zero entries of G; silent features add exactly nothing).
@@ -6,7 +10,7 @@
 pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
     let mut p = 0.0f32;
     for &j in act {
-        p += g[j as usize] * pred_w[j as usize];
+        p = accumulate(p, g[j as usize], pred_w[j as usize]);
     }
     p
 }
@@ -17,7 +21,20 @@ pub(crate) fn internal_reinforcement(reward: f32, lambda: f32, p_new: f32, p_pre
     reward + lambda * p_new - p_prev
 }
 
-/// B.5: `W̄_new = W̄ + μ·R'·W̿` (evaluated as `W̄ + (μ·R')·W̿`), into `out`.
+/// B.5 for one feature: `W̄_j ← W̄_j + μ·R'·W̿_j`, evaluated as `W̄_j + (μ·R')·W̿_j`.
+#[inline(always)]
+pub(crate) fn update(w: f32, mu_r: f32, trace: f32) -> f32 {
+    w + mu_r * trace
+}
+
+/// B.8 for one feature: `W̿_j ← flush(G_j + υ·W̿_j)`, flushed below
+/// [`super::eligibility::TRACE_FLOOR`] like the other traces.
+#[inline(always)]
+pub(crate) fn trace_one(trace: f32, g: f32, upsilon: f32) -> f32 {
+    flush(g + upsilon * trace)
+}
+
+/// B.5 ([`update`]) for every feature, into `out`.
 #[inline(always)]
 pub(crate) fn learn_into(
     pred_w: &[f32],
@@ -28,16 +45,15 @@ pub(crate) fn learn_into(
 ) {
     let mu_r = mu * r_internal;
     for ((o, &w), &t) in out.iter_mut().zip(pred_w).zip(pred_trace) {
-        *o = w + mu_r * t;
+        *o = update(w, mu_r, t);
     }
 }
 
-/// B.8: `W̿ ← G + υ·W̿`, flushed to 0 below [`crate::eligibility::TRACE_FLOOR`]
-/// like the other traces.
+/// B.8 ([`trace_one`]) for every feature.
 #[inline(always)]
 pub(crate) fn trace(pred_trace: &mut [f32], g: &[f32], upsilon: f32) {
     for (t, &gj) in pred_trace.iter_mut().zip(g) {
-        *t = crate::eligibility::flush(gj + upsilon * *t);
+        *t = trace_one(*t, gj, upsilon);
     }
 }
 

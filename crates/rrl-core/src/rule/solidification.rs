@@ -1,7 +1,15 @@
 //! Weight solidification (eq. 21-23): features that keep earning positive internal
-//! reinforcement lose plasticity, so what they learned is not overwritten.
+//! reinforcement lose plasticity, so what they learned is not overwritten
+//! (MODEL.md §1.2 step 7.3).
 
-/// Eq. 21-22: `R̄_j ← R̄_j + max(R', 0)·g_j`; eq. 23: `M_j = exp(-accum_rate·R̄_j)`.
+/// Eq. 21-22 for one feature: `R̄_j ← R̄_j + max(R', 0)·g_j`, with `r_pos = max(R', 0)`
+/// (eq. 22's thresh) and `g` the previous step's G_j.
+#[inline(always)]
+pub(crate) fn accumulated(solid: f32, r_pos: f32, g: f32) -> f32 {
+    solid + r_pos * g
+}
+
+/// Eq. 21-22 ([`accumulated`]) for every active feature; eq. 23: `M_j = exp(-accum_rate·R̄_j)`.
 ///
 /// `modulation` caches M. It changes only where R̄ changes (R' > 0 and g_j ≠ 0), so only
 /// those entries are recomputed; the cache equals eq. 23 applied to every j.
@@ -22,7 +30,7 @@ pub(crate) fn accumulate(
     for &j in act_prev {
         let j = j as usize;
         let before = solid[j];
-        solid[j] += r_pos * g_prev[j];
+        solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
         if solid[j] != before {
             modulation[j] = plasticity(solid[j], accum_rate); // unchanged R̄, unchanged M
         }
@@ -42,8 +50,7 @@ const FLOORED_BEYOND: f32 = 70.0;
 ///
 /// Where `exp` would be below the floor anyway, the floor is returned without calling
 /// it: `libm::expf` computes an f32 subnormal on its way to an underflowing result,
-/// which costs ~100 cycles on x86 (it was a fifth of the step's time once features had
-/// solidified). The result is the same.
+/// which costs ~100 cycles on x86. The result is the same.
 #[inline]
 pub(crate) fn plasticity(solid: f32, accum_rate: f32) -> f32 {
     let x = accum_rate * solid;

@@ -5,43 +5,72 @@
 //! e, after eq. 1's and eq. 24's. Nothing reads W or e between the end of one step and
 //! eq. 1 of the next, so the step records what is pending instead, and the next step
 //! applies it where it passes over them anyway: eq. 1's pass first divides W
-//! (`projection::net_input`), and eq. 24's pass first updates e (`projection::learn_in`).
+//! (`dense::net_input`), and eq. 24's pass first updates e (`dense::learn_in`).
 //! Every synapse gets the same operations in the same order as before, so results are
 //! bit-identical; the step makes two passes over W and e instead of three.
 //!
-//! Everything that reads W or e from outside sees the pending work applied: the dense
-//! state is written through [`write_dense`]; `reset_traces` drops the pending trace
-//! (it sets e to 0) and keeps the pending scale; `set_state` clears both.
+//! [`Deferred`] holds both halves of that: what is pending, and the values it needs
+//! (the scratch of eq. 24, whose column sums end as the 1/s_j of eq. 12). Everything
+//! that reads W or e from outside sees the pending work applied: the dense state is
+//! written through [`write_dense`]; `reset_traces` drops the pending trace (it sets e
+//! to 0) and keeps the pending scale; `set_state` clears both.
 
 use alloc::vec::Vec;
 
-use crate::blocks::Blocked;
-use crate::eligibility::{self, Trace, flush_weight};
+use crate::kernel::blocks::Blocked;
+use crate::kernel::learn_scratch::LearnScratch;
+use crate::rule::eligibility::{self, Trace};
+use crate::rule::hebbian::normalize;
 
-/// What the last step left to apply to W and e.
+/// What the last step left to apply to W and e, with the values it needs.
 #[derive(Debug, Clone)]
 pub(crate) struct Deferred {
-    /// W is to be multiplied by the 1/s_j in the W scratch (`LearnScratch::inverse`).
-    pub(crate) scale: bool,
+    /// The scratch of eq. 24 on W; after a step its `inverse()` holds the 1/s_j of the
+    /// pending eq. 12.
+    pub(crate) learn: LearnScratch,
+    /// W is to be multiplied by the 1/s_j in `learn`.
+    scale: bool,
     /// e is to take eq. 14 with `inputs`, the state's `g` and κ.
-    pub(crate) trace: bool,
+    trace: bool,
     /// The inputs of the step whose eq. 14 is pending.
-    pub(crate) inputs: Vec<f32>,
+    inputs: Vec<f32>,
 }
 
 impl Deferred {
-    pub(crate) fn new(n_in: usize) -> Result<Self, crate::Error> {
+    /// Nothing pending, for `n_in` inputs and `n_feat` features.
+    pub(crate) fn new(n_in: usize, n_feat: usize) -> Result<Self, crate::Error> {
         Ok(Self {
+            learn: LearnScratch::new(n_feat)?,
             scale: false,
             trace: false,
             inputs: crate::memory::filled(0.0, n_in, "n_inputs")?,
         })
     }
 
+    /// The 1/s_j of the pending eq. 12, if one is pending.
+    pub(crate) fn pending_scale(&self) -> Option<&[f32]> {
+        self.scale.then(|| self.learn.inverse())
+    }
+
+    /// Eq. 12 has been applied (by eq. 1's pass).
+    pub(crate) fn scale_applied(&mut self) {
+        self.scale = false;
+    }
+
+    /// Whether eq. 14 is pending.
+    pub(crate) fn has_trace(&self) -> bool {
+        self.trace
+    }
+
     /// Eq. 14 is left for the next step, with these inputs.
     pub(crate) fn defer_trace(&mut self, inputs: &[f32]) {
         self.trace = true;
         self.inputs.copy_from_slice(inputs);
+    }
+
+    /// e is 0 (`reset_traces`): no trace is pending; a pending scale stays.
+    pub(crate) fn drop_trace(&mut self) {
+        self.trace = false;
     }
 
     /// The pending trace, over the previous step's G (`g`).
@@ -51,6 +80,26 @@ impl Deferred {
             g,
             kappa,
         })
+    }
+
+    /// For eq. 24's pass: the pending trace, and the scratch it fills.
+    pub(crate) fn for_learning<'a>(
+        &'a mut self,
+        g: &'a [f32],
+        kappa: f32,
+    ) -> (Option<Trace<'a>>, &'a mut LearnScratch) {
+        let trace = self.trace.then_some(Trace {
+            inputs: &self.inputs,
+            g,
+            kappa,
+        });
+        (trace, &mut self.learn)
+    }
+
+    /// Eq. 24's pass has applied the pending trace; this step's eq. 12 is pending
+    /// unless a column summed to 0 (`empty`: eq. 12 was then applied at once).
+    pub(crate) fn learned(&mut self, empty: bool) {
+        (self.scale, self.trace) = (!empty, false);
     }
 }
 
@@ -66,9 +115,9 @@ pub(crate) fn write_dense(
 ) {
     let cols = w.cols();
     for i in 0..w.rows() {
-        let c = trace.map_or(0.0, |t| (1.0 - t.kappa) * t.inputs[i]);
+        let c = trace.map_or(0.0, |t| eligibility::input_factor(t.kappa, t.inputs[i]));
         for j in 0..cols {
-            let wn = inv.map_or(w.at(i, j), |inv| flush_weight(w.at(i, j) * inv[j])); // eq. 12
+            let wn = inv.map_or(w.at(i, j), |inv| normalize(w.at(i, j), inv[j])); // eq. 12
             let en = trace.map_or(e.at(i, j), |t| {
                 eligibility::trace(e.at(i, j), c, t.g[j], wn, t.kappa) // eq. 14
             });

@@ -8,12 +8,13 @@
 
 use alloc::vec::Vec;
 
-use crate::blocks::{Blocked, load_n};
-use crate::eligibility::{Trace, flush_weight};
-use crate::learn_scratch::{self, LearnScratch};
-use crate::packed::{self, P, Packed};
-use crate::projection;
-use crate::simd::Kernel;
+use crate::kernel::blocks::{Blocked, load_n};
+use crate::kernel::dense;
+use crate::kernel::learn_scratch::{self, LearnScratch};
+use crate::kernel::packed::{self, Packed, SLOT_FEATURES};
+use crate::kernel::simd::Kernel;
+use crate::rule::eligibility::{self, Trace};
+use crate::rule::hebbian::normalize;
 use crate::{Error, memory};
 
 /// How W and e are stored (`Network::layout`). Results never depend on it.
@@ -66,7 +67,9 @@ impl Layout {
 
     /// [`Layout::choose`] without the override.
     fn by_measurement(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
-        if table_fits(kernel, n_in) || slots * P * 100 < pairs * Self::gather_break_even(kernel) {
+        if table_fits(kernel, n_in)
+            || slots * SLOT_FEATURES * 100 < pairs * Self::gather_break_even(kernel)
+        {
             Layout::Packed
         } else {
             Layout::Dense
@@ -77,7 +80,7 @@ impl Layout {
 /// Whether the packed passes can take the inputs from registers (`packed_avx512`).
 #[cfg(target_arch = "x86_64")]
 fn table_fits(kernel: Kernel, n_in: usize) -> bool {
-    kernel.has_avx512() && n_in <= crate::packed_avx512::MAX_INPUTS
+    kernel.has_avx512() && n_in <= crate::kernel::packed_avx512::MAX_INPUTS
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -86,7 +89,7 @@ fn table_fits(_: Kernel, _: usize) -> bool {
 }
 
 #[cfg(target_arch = "x86_64")]
-use crate::packed_avx512::{try_learn as fast_learn, try_net_input as fast_net_input};
+use crate::kernel::packed_avx512::{try_learn as fast_learn, try_net_input as fast_net_input};
 
 /// No register-table passes off x86-64: the portable ones run.
 #[cfg(not(target_arch = "x86_64"))]
@@ -134,7 +137,9 @@ impl Synapses {
         kernel: Kernel,
     ) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
-        let pairs = n_in * n_feat.div_ceil(crate::blocks::L) * crate::blocks::L;
+        let pairs = n_in
+            * n_feat.div_ceil(crate::kernel::blocks::BLOCK_FEATURES)
+            * crate::kernel::blocks::BLOCK_FEATURES;
         let layout = Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in), pairs);
         Self::new_in(layout, w, e, mask, n_in)
     }
@@ -178,7 +183,7 @@ impl Synapses {
     #[inline(always)]
     pub(crate) fn net_input(&mut self, k: Kernel, inv: Option<&[f32]>, x: &[f32], z: &mut [f32]) {
         match self {
-            Synapses::Dense { w, .. } => projection::net_input(w, inv, x, z),
+            Synapses::Dense { w, .. } => dense::net_input(w, inv, x, z),
             Synapses::Packed { p, .. } => {
                 if !fast_net_input(k, p, inv, x, z) {
                     packed::net_input(p, inv, x, z)
@@ -188,7 +193,7 @@ impl Synapses {
     }
 
     /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
-    /// given, as `projection::learn_in`; returns whether a column summed to 0.
+    /// given, as `dense::learn_in`; returns whether a column summed to 0.
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
@@ -196,43 +201,43 @@ impl Synapses {
         trace: Option<Trace<'_>>,
         m: &[f32],
         alpha_r: f32,
-        sc: &mut LearnScratch,
+        scratch: &mut LearnScratch,
     ) -> bool {
         let (p, c) = match self {
             Synapses::Dense { w, e } => {
-                return projection::learn_in(w, e, trace, false, m, alpha_r, sc);
+                return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
             }
             Synapses::Packed { p, c } => (p, c),
         };
-        sc.prepare(m, alpha_r, trace.is_some()); // the trace leaves e clean
+        scratch.prepare(m, alpha_r, trace.is_some()); // the trace leaves e clean
         let (g, kappa): (&[f32], f32) = trace.map_or((&[], 0.0), |t| (t.g, t.kappa));
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
-                *ci = (1.0 - t.kappa) * x;
+                *ci = eligibility::input_factor(t.kappa, x);
             }
         }
-        if !fast_learn(k, p, trace.is_some(), c, g, kappa, sc) {
+        if !fast_learn(k, p, trace.is_some(), c, g, kappa, scratch) {
             match trace {
-                Some(_) => packed::learn::<true>(p, c, g, kappa, sc),
-                None => packed::learn::<false>(p, c, g, kappa, sc),
+                Some(_) => packed::learn::<true>(p, c, g, kappa, scratch),
+                None => packed::learn::<false>(p, c, g, kappa, scratch),
             }
         }
-        learn_scratch::finish(sc)
+        learn_scratch::finish(scratch)
     }
 
     /// Eq. 12 at once, for a step in which a column summed to 0: `W ← flush(W·(1/s_j))`
     /// and the empty columns reset to `1/b_j` on the mask.
     #[cold]
-    pub(crate) fn normalize(&mut self, mask: &[bool], fan: &[u32], sc: &LearnScratch) {
+    pub(crate) fn normalize(&mut self, mask: &[bool], fan: &[u32], scratch: &LearnScratch) {
         match self {
-            Synapses::Dense { w, .. } => projection::normalize_in(w, mask, fan, sc, true),
+            Synapses::Dense { w, .. } => dense::normalize_in(w, mask, fan, scratch, true),
             Synapses::Packed { p, .. } => {
-                let inv = sc.inverse();
+                let inv = scratch.inverse();
                 for b in 0..p.nb() {
-                    let inv_b = load_n::<P>(inv, b);
+                    let inv_b = load_n::<SLOT_FEATURES>(inv, b);
                     for s in p.block_mut(b) {
                         for (wij, &v) in s.w.iter_mut().zip(&inv_b) {
-                            *wij = flush_weight(*wij * v);
+                            *wij = normalize(*wij, v); // eq. 12
                         }
                     }
                 }
@@ -251,7 +256,7 @@ impl Synapses {
     ) {
         match self {
             Synapses::Dense { w, e } => {
-                crate::deferred::write_dense(w, e, inv, trace, w_out, e_out)
+                crate::kernel::deferred::write_dense(w, e, inv, trace, w_out, e_out)
             }
             Synapses::Packed { p, .. } => p.write_dense(inv, trace, w_out, e_out),
         }
@@ -269,8 +274,8 @@ impl Synapses {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eligibility::flush;
     use crate::rng::NoiseRng;
+    use crate::rule::eligibility::flush;
 
     /// One round of every pass on both layouts and every kernel: net input with and
     /// without a pending scale, eq. 24 with and without a pending trace, rates that
@@ -289,7 +294,7 @@ mod tests {
             .map(|i| on(i, flush(rng.symmetric(1.0) * [1.0, 1e-29][rng.index(2)])))
             .collect();
         let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in).unwrap();
-        let mut sc = LearnScratch::new(n_feat).unwrap();
+        let mut scratch = LearnScratch::new(n_feat).unwrap();
         let m: Vec<f32> = (0..n_feat)
             .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
             .collect();
@@ -300,7 +305,7 @@ mod tests {
         for round in 0..6 {
             let x: Vec<f32> = (0..n_in).map(|_| rng.symmetric(2.0)).collect();
             let mut z = vec![0.0; n_feat];
-            let inv = pending.then(|| sc.inverse().to_vec());
+            let inv = pending.then(|| scratch.inverse().to_vec());
             syn.net_input(k, inv.as_deref(), &x, &mut z);
             let trace = (round % 2 == 1).then_some(Trace {
                 inputs: &x,
@@ -309,15 +314,15 @@ mod tests {
             });
             let alpha_r = [0.05, -40.0, 1e-12][round % 3];
             // As the step does: eq. 12's scale is left pending unless a column emptied.
-            pending = !syn.learn(k, trace, &m, alpha_r, &mut sc);
+            pending = !syn.learn(k, trace, &m, alpha_r, &mut scratch);
             if !pending {
-                syn.normalize(&mask, &fan, &sc);
+                syn.normalize(&mask, &fan, &scratch);
                 out.push(u32::MAX); // marks a reset
             }
             let (mut wd, mut ed) = (vec![9.0; mask.len()], vec![9.0; mask.len()]);
             // The write-back with this step's work pending (its scale, and a trace over
             // `x` and `g` as the step would leave it).
-            let inv = pending.then(|| sc.inverse());
+            let inv = pending.then(|| scratch.inverse());
             let next = Trace {
                 inputs: &x,
                 g: &g,
@@ -328,7 +333,7 @@ mod tests {
                 z.iter()
                     .chain(&wd)
                     .chain(&ed)
-                    .chain(sc.inverse())
+                    .chain(scratch.inverse())
                     .map(|v| v.to_bits()),
             );
         }

@@ -3,7 +3,7 @@
 //! pair. At the paper's density (`p_in` = 0.35) that is about half the work of the
 //! dense blocks (`blocks`), and at low density far less.
 //!
-//! The field is cut into blocks of [`P`] = 16 features. Row `r` of a block holds, for
+//! The field is cut into blocks of [`SLOT_FEATURES`] = 16 features. Row `r` of a block holds, for
 //! each of its features, that feature's `r`-th input in ascending order (its index,
 //! W_ij and e_ij), so a block has as many rows as its largest fan-in b_j; a feature with
 //! fewer inputs has padding slots (W = e = 0, input 0) in the last rows. Each lane then
@@ -19,27 +19,29 @@
 
 use alloc::vec::Vec;
 
-use crate::blocks::{load_n, store_n};
-use crate::eligibility::{self, Trace, flush_weight};
-use crate::learn_scratch::{LearnScratch, significant};
+use crate::kernel::blocks::{load_n, store_n};
+use crate::kernel::learn_scratch::LearnScratch;
+use crate::rule::eligibility::{self, Trace};
+use crate::rule::hebbian::{normalize, significant, update};
+use crate::rule::projection::{accumulate, uniform};
 use crate::{Error, memory};
 
 /// Features per block: one AVX-512 register of `f32`.
-pub(crate) const P: usize = 16;
+pub(crate) const SLOT_FEATURES: usize = 16;
 
-/// One row of a block: for each of its [`P`] features, one input, W_ij and e_ij.
+/// One row of a block: for each of its [`SLOT_FEATURES`] features, one input, W_ij and e_ij.
 #[repr(C, align(64))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Slot {
-    pub(crate) input: [u32; P],
-    pub(crate) w: [f32; P],
-    pub(crate) e: [f32; P],
+    pub(crate) input: [u32; SLOT_FEATURES],
+    pub(crate) w: [f32; SLOT_FEATURES],
+    pub(crate) e: [f32; SLOT_FEATURES],
 }
 
 const EMPTY: Slot = Slot {
-    input: [0; P],
-    w: [0.0; P],
-    e: [0.0; P],
+    input: [0; SLOT_FEATURES],
+    w: [0.0; SLOT_FEATURES],
+    e: [0.0; SLOT_FEATURES],
 };
 
 /// W and e by connection (module docs).
@@ -62,7 +64,7 @@ impl Packed {
         n_in: usize,
     ) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
-        let nb = n_feat.div_ceil(P);
+        let nb = n_feat.div_ceil(SLOT_FEATURES);
         let mut p = Self {
             slots: Vec::new(),
             start: memory::filled(0, 1, memory::FEATURES)?,
@@ -73,14 +75,14 @@ impl Packed {
         let rows = Self::rows_for(mask, n_in);
         memory::reserve(&mut p.slots, rows, memory::SYNAPSES_IN)?;
         memory::reserve(&mut p.start, nb, memory::FEATURES)?;
-        let mut lists: [Vec<u32>; P] = Default::default();
+        let mut lists: [Vec<u32>; SLOT_FEATURES] = Default::default();
         for list in &mut lists {
             memory::reserve(list, n_in, "n_inputs")?;
         }
         for b in 0..nb {
             for (l, list) in lists.iter_mut().enumerate() {
                 list.clear();
-                let j = b * P + l;
+                let j = b * SLOT_FEATURES + l;
                 if j < n_feat {
                     list.extend((0..n_in as u32).filter(|&i| mask[i as usize * n_feat + j]));
                     p.fan[j] = list.len() as u32;
@@ -91,7 +93,7 @@ impl Packed {
                 let mut s = EMPTY;
                 for (l, list) in lists.iter().enumerate() {
                     if let Some(&i) = list.get(r) {
-                        let at = i as usize * n_feat + b * P + l;
+                        let at = i as usize * n_feat + b * SLOT_FEATURES + l;
                         (s.input[l], s.w[l], s.e[l]) = (i, w[at], e[at]);
                     }
                 }
@@ -104,13 +106,13 @@ impl Packed {
     }
 
     /// The rows (slots) the packed layout of `mask` (`[n_in, n_feat]`) takes: the
-    /// largest fan-in of each block of [`P`] features, summed over the blocks.
+    /// largest fan-in of each block of [`SLOT_FEATURES`] features, summed over the blocks.
     pub(crate) fn rows_for(mask: &[bool], n_in: usize) -> usize {
         let n_feat = mask.len() / n_in.max(1);
         let fan_of = |j: usize| (0..n_in).filter(|&i| mask[i * n_feat + j]).count();
-        (0..n_feat.div_ceil(P))
+        (0..n_feat.div_ceil(SLOT_FEATURES))
             .map(|b| {
-                (b * P..n_feat.min(b * P + P))
+                (b * SLOT_FEATURES..n_feat.min(b * SLOT_FEATURES + SLOT_FEATURES))
                     .map(fan_of)
                     .max()
                     .unwrap_or(0)
@@ -118,7 +120,7 @@ impl Packed {
             .sum()
     }
 
-    /// Blocks of [`P`] features.
+    /// Blocks of [`SLOT_FEATURES`] features.
     pub(crate) fn nb(&self) -> usize {
         self.start.len() - 1
     }
@@ -137,7 +139,7 @@ impl Packed {
     /// Every e 0 (`reset_traces`).
     pub(crate) fn fill_zero_traces(&mut self) {
         for s in &mut self.slots {
-            s.e = [0.0; P];
+            s.e = [0.0; SLOT_FEATURES];
         }
     }
 
@@ -145,8 +147,8 @@ impl Packed {
     fn real(&self) -> impl Iterator<Item = (usize, usize, usize, &Slot)> {
         (0..self.nb()).flat_map(move |b| {
             self.block(b).iter().enumerate().flat_map(move |(r, s)| {
-                (0..P).filter_map(move |l| {
-                    let j = b * P + l;
+                (0..SLOT_FEATURES).filter_map(move |l| {
+                    let j = b * SLOT_FEATURES + l;
                     let real = self.fan.get(j).is_some_and(|&f| (r as u32) < f);
                     real.then_some((j, s.input[l] as usize, l, s))
                 })
@@ -168,9 +170,9 @@ impl Packed {
         e_out.fill(0.0);
         let n_feat = self.fan.len();
         for (j, i, l, s) in self.real() {
-            let wn = inv.map_or(s.w[l], |inv| flush_weight(s.w[l] * inv[j])); // eq. 12
+            let wn = inv.map_or(s.w[l], |inv| normalize(s.w[l], inv[j])); // eq. 12
             let en = trace.map_or(s.e[l], |t| {
-                let c = (1.0 - t.kappa) * t.inputs[i];
+                let c = eligibility::input_factor(t.kappa, t.inputs[i]);
                 eligibility::trace(s.e[l], c, t.g[j], wn, t.kappa) // eq. 14
             });
             (w_out[i * n_feat + j], e_out[i * n_feat + j]) = (wn, en);
@@ -185,11 +187,11 @@ impl Packed {
         for b in 0..nb {
             let (lo, hi) = (self.start[b], self.start[b + 1]);
             for (r, s) in self.slots[lo..hi].iter_mut().enumerate() {
-                for l in 0..P {
-                    let j = b * P + l;
+                for l in 0..SLOT_FEATURES {
+                    let j = b * SLOT_FEATURES + l;
                     let fan = self.fan.get(j).copied().unwrap_or(0);
                     if (r as u32) < fan && inv[j] == 0.0 {
-                        s.w[l] = 1.0 / fan as f32;
+                        s.w[l] = uniform(fan); // eq. 6
                     }
                 }
             }
@@ -203,28 +205,28 @@ impl Packed {
 }
 
 /// Eq. 1 without the noise on the packed layout, after the previous step's eq. 12
-/// when `inv` is given: as `projection::net_input`, lane by lane.
+/// when `inv` is given: as `dense::net_input`, lane by lane.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // lanes index several arrays
 pub(crate) fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
     for b in 0..p.nb() {
-        let mut acc = [0.0f32; P];
+        let mut acc = [0.0f32; SLOT_FEATURES];
         if let Some(inv) = inv {
-            let inv = load_n::<P>(inv, b);
+            let inv = load_n::<SLOT_FEATURES>(inv, b);
             for s in p.block_mut(b) {
-                for l in 0..P {
-                    s.w[l] = flush_weight(s.w[l] * inv[l]); // eq. 12
-                    acc[l] += s.w[l] * at(inputs, s.input[l]);
+                for l in 0..SLOT_FEATURES {
+                    s.w[l] = normalize(s.w[l], inv[l]); // eq. 12
+                    acc[l] = accumulate(acc[l], s.w[l], at(inputs, s.input[l])); // eq. 1
                 }
             }
         } else {
             for s in p.block(b) {
-                for l in 0..P {
-                    acc[l] += s.w[l] * at(inputs, s.input[l]);
+                for l in 0..SLOT_FEATURES {
+                    acc[l] = accumulate(acc[l], s.w[l], at(inputs, s.input[l])); // eq. 1
                 }
             }
         }
-        store_n::<P>(z, b, &acc);
+        store_n::<SLOT_FEATURES>(z, b, &acc);
     }
 }
 
@@ -235,7 +237,7 @@ fn at(x: &[f32], i: u32) -> f32 {
 }
 
 /// Eq. 24 and the column sums on the packed layout, after the previous step's eq. 14
-/// when `trace` is given: as `projection::learn_in` (which prepares `sc` and inverts the
+/// when `trace` is given: as `dense::learn_in` (which prepares `sc` and inverts the
 /// sums), lane by lane. `c` holds `(1-κ)·I_i` of the pending trace, per input.
 #[inline(always)]
 pub(crate) fn learn<const TRACE: bool>(
@@ -243,35 +245,40 @@ pub(crate) fn learn<const TRACE: bool>(
     c: &[f32],
     g: &[f32],
     kappa: f32,
-    sc: &mut LearnScratch,
+    scratch: &mut LearnScratch,
 ) {
     for b in 0..p.nb() {
-        let (rate, cut) = (load_n::<P>(sc.rate(), b), load_n::<P>(sc.cut(), b));
-        let g = if TRACE { load_n::<P>(g, b) } else { [0.0; P] };
+        let rate = load_n::<SLOT_FEATURES>(scratch.rate(), b);
+        let cut = load_n::<SLOT_FEATURES>(scratch.cut(), b);
+        let g = if TRACE {
+            load_n::<SLOT_FEATURES>(g, b)
+        } else {
+            [0.0; SLOT_FEATURES]
+        };
         let rows = p.block_mut(b);
-        let s = if sc.skips_cut(&cut) {
+        let s = if scratch.may_skip_cutoff(&cut) {
             learn_block::<TRACE, false>(rows, c, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, c, &g, kappa, &rate, &cut)
         };
-        store_n::<P>(sc.colsum_mut(), b, &s);
+        store_n::<SLOT_FEATURES>(scratch.colsum_mut(), b, &s);
     }
 }
 
-/// One block of [`learn`]; returns its column sums (`projection::learn_block`).
+/// One block of [`learn`]; returns its column sums (`dense::learn_block`).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // lanes index several arrays
 fn learn_block<const TRACE: bool, const CUT: bool>(
     rows: &mut [Slot],
     c: &[f32],
-    g: &[f32; P],
+    g: &[f32; SLOT_FEATURES],
     kappa: f32,
-    rate: &[f32; P],
-    cut: &[f32; P],
-) -> [f32; P] {
-    let mut sum = [0.0f32; P];
+    rate: &[f32; SLOT_FEATURES],
+    cut: &[f32; SLOT_FEATURES],
+) -> [f32; SLOT_FEATURES] {
+    let mut sum = [0.0f32; SLOT_FEATURES];
     for s in rows {
-        for l in 0..P {
+        for l in 0..SLOT_FEATURES {
             if TRACE {
                 let ci = at(c, s.input[l]);
                 s.e[l] = eligibility::trace(s.e[l], ci, g[l], s.w[l], kappa); // eq. 14
@@ -281,7 +288,7 @@ fn learn_block<const TRACE: bool, const CUT: bool>(
             } else {
                 s.e[l]
             };
-            s.w[l] = (s.w[l] + rate[l] * e).max(0.0); // eq. 24
+            s.w[l] = update(s.w[l], rate[l], e); // eq. 24
             sum[l] += s.w[l];
         }
     }

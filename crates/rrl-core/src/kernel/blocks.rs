@@ -1,5 +1,5 @@
 //! Matrices over the feature axis as the step stores them: each row cut into blocks of
-//! [`L`] = 64 features, every block 64-byte aligned (four cache lines, four AVX-512
+//! [`BLOCK_FEATURES`] = 64 features, every block 64-byte aligned (four cache lines, four AVX-512
 //! registers), the last one padded with zeros.
 //!
 //! W is `[n_in, n_feat]` and W' is kept as `[n_act, n_feat]` (`output`), so in both
@@ -22,20 +22,20 @@ use alloc::vec::Vec;
 use crate::{Error, memory};
 
 /// Features per block: four AVX-512 registers of `f32`.
-pub(crate) const L: usize = 64;
+pub(crate) const BLOCK_FEATURES: usize = 64;
 
-/// One block of a row: [`L`] consecutive features, 64-byte aligned.
+/// One block of a row: [`BLOCK_FEATURES`] consecutive features, 64-byte aligned.
 #[repr(C, align(64))]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Block(pub(crate) [f32; L]);
+pub(crate) struct Block(pub(crate) [f32; BLOCK_FEATURES]);
 
 impl Block {
-    pub(crate) const ZERO: Block = Block([0.0; L]);
+    pub(crate) const ZERO: Block = Block([0.0; BLOCK_FEATURES]);
 }
 
 /// Number of blocks that cover `n` features.
 pub(crate) const fn blocks_for(n: usize) -> usize {
-    n.div_ceil(L)
+    n.div_ceil(BLOCK_FEATURES)
 }
 
 /// A `rows × cols` matrix in `blocks_for(cols)` columns of [`Block`]s, stored column of
@@ -130,22 +130,22 @@ impl Blocked {
     /// Entry `(r, c)`.
     #[inline(always)]
     pub(crate) fn at(&self, r: usize, c: usize) -> f32 {
-        self.data[c / L * self.rows + r].0[c % L]
+        self.data[c / BLOCK_FEATURES * self.rows + r].0[c % BLOCK_FEATURES]
     }
 
     #[inline(always)]
     pub(crate) fn at_mut(&mut self, r: usize, c: usize) -> &mut f32 {
-        &mut self.data[c / L * self.rows + r].0[c % L]
+        &mut self.data[c / BLOCK_FEATURES * self.rows + r].0[c % BLOCK_FEATURES]
     }
 
     /// Block `b` of row `r`.
     #[inline(always)]
-    pub(crate) fn block(&self, r: usize, b: usize) -> &[f32; L] {
+    pub(crate) fn block(&self, r: usize, b: usize) -> &[f32; BLOCK_FEATURES] {
         &self.data[b * self.rows + r].0
     }
 
     #[inline(always)]
-    pub(crate) fn block_mut(&mut self, r: usize, b: usize) -> &mut [f32; L] {
+    pub(crate) fn block_mut(&mut self, r: usize, b: usize) -> &mut [f32; BLOCK_FEATURES] {
         &mut self.data[b * self.rows + r].0
     }
 
@@ -157,7 +157,7 @@ impl Blocked {
 
     /// Block `b` of every row, row by row (contiguous in memory).
     #[inline(always)]
-    pub(crate) fn column(&self, b: usize) -> impl Iterator<Item = &[f32; L]> {
+    pub(crate) fn column(&self, b: usize) -> impl Iterator<Item = &[f32; BLOCK_FEATURES]> {
         self.data[b * self.rows..(b + 1) * self.rows]
             .iter()
             .map(|blk| &blk.0)
@@ -165,7 +165,10 @@ impl Blocked {
 
     /// Block `b` of every row, row by row, to change.
     #[inline(always)]
-    pub(crate) fn column_mut(&mut self, b: usize) -> impl Iterator<Item = &mut [f32; L]> {
+    pub(crate) fn column_mut(
+        &mut self,
+        b: usize,
+    ) -> impl Iterator<Item = &mut [f32; BLOCK_FEATURES]> {
         self.data[b * self.rows..(b + 1) * self.rows]
             .iter_mut()
             .map(|blk| &mut blk.0)
@@ -177,16 +180,16 @@ impl Blocked {
     }
 }
 
-/// Features `b·L .. b·L + L` of a per-feature vector, zero past its end.
+/// Features `b·BLOCK_FEATURES .. b·BLOCK_FEATURES + BLOCK_FEATURES` of a per-feature vector, zero past its end.
 #[inline(always)]
-pub(crate) fn load(v: &[f32], b: usize) -> [f32; L] {
-    load_n::<L>(v, b)
+pub(crate) fn load(v: &[f32], b: usize) -> [f32; BLOCK_FEATURES] {
+    load_n::<BLOCK_FEATURES>(v, b)
 }
 
 /// Store the lanes of block `b` that are features of `v` (the padding is dropped).
 #[inline(always)]
-pub(crate) fn store(v: &mut [f32], b: usize, x: &[f32; L]) {
-    store_n::<L>(v, b, x)
+pub(crate) fn store(v: &mut [f32], b: usize, x: &[f32; BLOCK_FEATURES]) {
+    store_n::<BLOCK_FEATURES>(v, b, x)
 }
 
 /// [`load`] for blocks of `N` features (the packed layout's are 16).
@@ -225,7 +228,10 @@ mod tests {
         let src: Vec<f32> = (0..rows * cols).map(|k| k as f32).collect();
         let m = Blocked::from_rows(&src, rows, cols, "m").unwrap();
         assert_eq!(m.nb(), 3);
-        assert_eq!(m.block(1, 2)[cols % L..], [0.0; 3 * L - 150][..]);
+        assert_eq!(
+            m.block(1, 2)[cols % BLOCK_FEATURES..],
+            [0.0; 3 * BLOCK_FEATURES - 150][..]
+        );
         let mut back = vec![0.0; rows * cols];
         m.to_rows(&mut back);
         assert_eq!(back, src);
@@ -242,10 +248,10 @@ mod tests {
         assert_eq!(load(&v, 0)[63], 63.0);
         let last = load(&v, 1);
         assert_eq!(&last[..4], &[64.0, 65.0, 66.0, 67.0]);
-        assert_eq!(&last[4..], &[0.0; L - 4]);
-        assert_eq!(load(&v, 2), [0.0; L]);
+        assert_eq!(&last[4..], &[0.0; BLOCK_FEATURES - 4]);
+        assert_eq!(load(&v, 2), [0.0; BLOCK_FEATURES]);
         let mut w = vec![0.0; 68];
-        store(&mut w, 1, &[1.0; L]);
+        store(&mut w, 1, &[1.0; BLOCK_FEATURES]);
         assert_eq!(&w[63..], &[0.0, 1.0, 1.0, 1.0, 1.0]);
     }
 }

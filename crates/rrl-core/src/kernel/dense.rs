@@ -1,88 +1,22 @@
-//! The two sparse projections, W (inputs → features) and W' (features → actions):
-//! initialisation (eq. 6-7), W's forward product (eq. 1), and the normalised Hebbian
-//! update (eq. 24 followed by eq. 12; `output` applies the same passes to W').
+//! The passes of eq. 1, 12, 14 and 24 over the dense, masked storage (`blocks`): W is
+//! `[n_in, n_feat]` with zeros off the mask, in aligned blocks of 64 features (W' is
+//! kept transposed, `[n_act, n_feat]`, by `output`, and takes the same passes for
+//! eq. 13 and 25). `packed` has the same passes over the synapses on the mask only,
+//! and `synapses` chooses between them for W.
 //!
-//! The passes here are those of the dense, masked storage: W is `[n_in, n_feat]` (W' is
-//! kept transposed, `[n_act, n_feat]`, by `output`), with zeros off the mask, in aligned
-//! blocks of 64 features (`blocks`); `packed` has the same passes over the synapses on
-//! the mask only, and `synapses` chooses between them for W. Every pass runs one block at a time down the rows, so it
-//! vectorises without reordering any sum (each `Z_j` and each column sum is
-//! accumulated in input order, as a scalar loop would), which keeps results
-//! bit-identical across builds.
-//!
-//! Normalisation (eq. 12-13) multiplies by the reciprocal of the sum: one division per
-//! column instead of one per synapse, within 1 ulp of a division; a weight that falls
-//! below 2^-100 is flushed to 0 like the traces (see `eligibility`).
+//! Every pass runs one block at a time down the rows and applies the scalar functions
+//! of `rule` to each lane, so it vectorises without reordering any sum (each `Z_j` and
+//! each column sum is accumulated in input order, as a scalar loop would), which keeps
+//! results bit-identical across builds.
 
-use alloc::vec::Vec;
+use crate::kernel::blocks::{BLOCK_FEATURES, Blocked, load, store};
+use crate::kernel::learn_scratch::{LearnScratch, finish};
+use crate::rule::eligibility::{self, Trace};
+use crate::rule::hebbian::{normalize, significant, update};
+use crate::rule::projection::{accumulate, uniform};
 
-use crate::blocks::{Blocked, L, load, store};
-use crate::eligibility::{self, Trace, flush_weight};
-use crate::learn_scratch::{LearnScratch, finish, significant};
-use crate::rng::NoiseRng;
-use crate::{Error, memory};
-
-/// A random mask of `rows × cols` where each entry is set with probability `p`, and
-/// each *group* (column when `per_column`, else row) left empty gets one entry drawn
-/// uniformly. Returns the mask and each group's fan (b_j of eq. 6, b'_j of eq. 7).
-pub(crate) fn random_mask(
-    rng: &mut NoiseRng,
-    rows: usize,
-    cols: usize,
-    p: f32,
-    per_column: bool,
-    what: &'static str,
-) -> Result<(Vec<bool>, Vec<u32>), Error> {
-    let mut mask = memory::filled(false, rows * cols, what)?;
-    for m in mask.iter_mut() {
-        *m = rng.bernoulli(p);
-    }
-    let groups = if per_column { cols } else { rows };
-    let len = if per_column { rows } else { cols };
-    let at = |g: usize, t: usize| {
-        if per_column {
-            t * cols + g
-        } else {
-            g * cols + t
-        }
-    };
-    let mut fan = memory::filled(0u32, groups, memory::FEATURES)?;
-    for (g, b) in fan.iter_mut().enumerate() {
-        *b = (0..len).filter(|&t| mask[at(g, t)]).count() as u32;
-        if *b == 0 {
-            mask[at(g, rng.index(len))] = true;
-            *b = 1;
-        }
-    }
-    Ok((mask, fan))
-}
-
-/// Fan of each column (`per_column`) or row of a mask; used when a state is loaded.
-pub(crate) fn fan_of(mask: &[bool], rows: usize, cols: usize, per_column: bool, fan: &mut [u32]) {
-    fan.fill(0);
-    for r in 0..rows {
-        for c in 0..cols {
-            if mask[r * cols + c] {
-                fan[if per_column { c } else { r }] += 1;
-            }
-        }
-    }
-}
-
-/// W_ij = 1/b_j on the mask, 0 elsewhere (eq. 6; eq. 7 with rows for W').
-pub(crate) fn uniform_on_mask(
-    mask: &[bool],
-    fan: &[u32],
-    cols: usize,
-    per_column: bool,
-    what: &'static str,
-) -> Result<Vec<f32>, Error> {
-    let w = mask.iter().enumerate().map(|(idx, &on)| {
-        let g = if per_column { idx % cols } else { idx / cols };
-        if on { 1.0 / fan[g] as f32 } else { 0.0 }
-    });
-    memory::collected(mask.len(), w, what)
-}
+/// Lanes of one dense block.
+type Lanes = [f32; BLOCK_FEATURES];
 
 /// Eq. 1 without the noise: `z_j = Σ_i W_ij I_i`, summed in input order.
 ///
@@ -94,12 +28,12 @@ pub(crate) fn uniform_on_mask(
 #[inline(always)]
 pub(crate) fn net_input(w: &mut Blocked, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
     for b in 0..w.nb() {
-        let mut acc = [0.0f32; L];
+        let mut acc: Lanes = [0.0; BLOCK_FEATURES];
         if let Some(inv) = inv {
             let inv = load(inv, b);
             for (w_b, &x) in w.column_mut(b).zip(inputs) {
                 for (wij, &v) in w_b.iter_mut().zip(&inv) {
-                    *wij = flush_weight(*wij * v); // eq. 12
+                    *wij = normalize(*wij, v); // eq. 12
                 }
                 add_row(&mut acc, w_b, x);
             }
@@ -114,16 +48,16 @@ pub(crate) fn net_input(w: &mut Blocked, inv: Option<&[f32]>, inputs: &[f32], z:
 
 /// `acc += W_i·x` for one block of row i, skipped when `x = 0` (see [`net_input`]).
 #[inline(always)]
-fn add_row(acc: &mut [f32; L], w: &[f32; L], x: f32) {
+fn add_row(acc: &mut Lanes, w: &Lanes, x: f32) {
     if x != 0.0 {
         for (a, &wij) in acc.iter_mut().zip(w) {
-            *a += wij * x;
+            *a = accumulate(*a, wij, x); // eq. 1
         }
     }
 }
 
 /// Eq. 24 and the first half of eq. 12 on W: `W_ij ← max(0, W_ij + α·R'·e_ij·M_j)`,
-/// then the column sums and their reciprocals, left in `sc.inverse()`. The product is
+/// then the column sums and their reciprocals, left in `scratch.inverse()`. The product is
 /// evaluated as `((α·R')·M_j)·e_ij`, the first factor once per column.
 ///
 /// With `trace`, the previous step's eq. 14 is applied to e first, in the same pass,
@@ -141,35 +75,40 @@ pub(crate) fn learn_in(
     clean: bool,
     m: &[f32],
     alpha_r: f32,
-    sc: &mut LearnScratch,
+    scratch: &mut LearnScratch,
 ) -> bool {
-    sc.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
+    scratch.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
     match trace {
-        None => learn_k::<false>(w, e, None, sc),
-        t => learn_k::<true>(w, e, t, sc),
+        None => learn_blocks::<false>(w, e, None, scratch),
+        t => learn_blocks::<true>(w, e, t, scratch),
     }
-    finish(sc)
+    finish(scratch)
 }
 
+/// [`learn_in`]'s pass over the blocks, with or without the pending eq. 14.
 #[inline(always)]
-fn learn_k<const TRACE: bool>(
+fn learn_blocks<const TRACE: bool>(
     w: &mut Blocked,
     e: &mut Blocked,
     trace: Option<Trace<'_>>,
-    sc: &mut LearnScratch,
+    scratch: &mut LearnScratch,
 ) {
     let (inputs, g, kappa): (&[f32], &[f32], f32) =
         trace.map_or((&[], &[], 0.0), |t| (t.inputs, t.g, t.kappa));
     for b in 0..w.nb() {
-        let (rate, cut) = (load(sc.rate(), b), load(sc.cut(), b));
-        let g = if TRACE { load(g, b) } else { [0.0; L] };
+        let (rate, cut) = (load(scratch.rate(), b), load(scratch.cut(), b));
+        let g = if TRACE {
+            load(g, b)
+        } else {
+            [0.0; BLOCK_FEATURES]
+        };
         let rows = w.column_mut(b).zip(e.column_mut(b));
-        let s = if sc.skips_cut(&cut) {
+        let s = if scratch.may_skip_cutoff(&cut) {
             learn_block::<TRACE, false>(rows, inputs, &g, kappa, &rate, &cut)
         } else {
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
         };
-        store(sc.colsum_mut(), b, &s);
+        store(scratch.colsum_mut(), b, &s);
     }
 }
 
@@ -183,17 +122,17 @@ fn learn_k<const TRACE: bool>(
 /// above 2^-26 unless R' is nearly 0 or a feature has all but frozen).
 #[inline(always)]
 fn learn_block<'a, const TRACE: bool, const CUT: bool>(
-    rows: impl Iterator<Item = (&'a mut [f32; L], &'a mut [f32; L])>,
+    rows: impl Iterator<Item = (&'a mut Lanes, &'a mut Lanes)>,
     inputs: &[f32],
-    g: &[f32; L],
+    g: &Lanes,
     kappa: f32,
-    rate: &[f32; L],
-    cut: &[f32; L],
-) -> [f32; L] {
-    let mut s = [0.0f32; L];
+    rate: &Lanes,
+    cut: &Lanes,
+) -> Lanes {
+    let mut s: Lanes = [0.0; BLOCK_FEATURES];
     for (i, (w_b, e_b)) in rows.enumerate() {
-        let c = (1.0 - kappa) * inputs.get(i).copied().unwrap_or(0.0);
-        for l in 0..L {
+        let c = eligibility::input_factor(kappa, inputs.get(i).copied().unwrap_or(0.0));
+        for l in 0..BLOCK_FEATURES {
             if TRACE {
                 e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
             }
@@ -202,7 +141,7 @@ fn learn_block<'a, const TRACE: bool, const CUT: bool>(
             } else {
                 e_b[l]
             };
-            w_b[l] = (w_b[l] + rate[l] * e).max(0.0); // eq. 24
+            w_b[l] = update(w_b[l], rate[l], e); // eq. 24
         }
         for (s, &wij) in s.iter_mut().zip(w_b.iter()) {
             *s += wij;
@@ -219,19 +158,19 @@ pub(crate) fn normalize_in(
     w: &mut Blocked,
     mask: &[bool],
     fan: &[u32],
-    sc: &LearnScratch,
+    scratch: &LearnScratch,
     empty: bool,
 ) {
     for b in 0..w.nb() {
-        let inv_b = load(sc.inverse(), b);
+        let inv_b = load(scratch.inverse(), b);
         for w_b in w.column_mut(b) {
             for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
-                *wij = flush_weight(*wij * v);
+                *wij = normalize(*wij, v); // eq. 12
             }
         }
     }
     if empty {
-        reset_empty(w, mask, fan, &sc.inverse()[..sc.n]);
+        reset_empty(w, mask, fan, &scratch.inverse()[..scratch.n]);
     }
 }
 
@@ -242,7 +181,7 @@ fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
     for r in 0..w.rows() {
         for (c, (&s, &b)) in inv.iter().zip(fan).enumerate() {
             if s == 0.0 && mask[r * cols + c] {
-                *w.at_mut(r, c) = 1.0 / b as f32;
+                *w.at_mut(r, c) = uniform(b); // eq. 6
             }
         }
     }
@@ -251,9 +190,10 @@ fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eligibility::{TRACE_FLOOR, flush};
     use crate::rng::NoiseRng;
+    use crate::rule::eligibility::{TRACE_FLOOR, flush};
     use alloc::vec;
+    use alloc::vec::Vec;
 
     /// Eq. 24's pass with the cut-off skipped where it may be (clean e) gives the same
     /// bits as with it applied everywhere, for rates large, small and 0, including
@@ -293,13 +233,13 @@ mod tests {
                     Blocked::from_rows(&w_dense, rows, cols, "w").unwrap(),
                     Blocked::from_rows(&e_dense, rows, cols, "e").unwrap(),
                 );
-                let mut sc = LearnScratch::new(cols).unwrap();
-                let empty = learn_in(&mut w, &mut e, None, clean, &m, alpha_r, &mut sc);
+                let mut scratch = LearnScratch::new(cols).unwrap();
+                let empty = learn_in(&mut w, &mut e, None, clean, &m, alpha_r, &mut scratch);
                 let mut w_back = vec![0.0; rows * cols];
                 w.to_rows(&mut w_back);
                 let bits: Vec<u32> = w_back
                     .iter()
-                    .chain(sc.inverse())
+                    .chain(scratch.inverse())
                     .map(|x| x.to_bits())
                     .collect();
                 out.push((empty, bits));

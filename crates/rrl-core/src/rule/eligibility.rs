@@ -1,14 +1,13 @@
-//! Eligibility traces of W (eq. 14; eq. 15 for W' is in `output`), discretised exactly
-//! over one step.
+//! Eligibility traces of W and W' (eq. 14-15), discretised exactly over one step.
 //!
 //! `τ de/dt = -e + x` held over one step gives `e ← κ·e + (1-κ)·x` with `κ = exp(-1/τ)`.
 //!
 //! A trace decays geometrically and would spend many steps as an f32 subnormal before
-//! reaching zero; subnormal arithmetic costs about a hundred times a normal operation
-//! on x86, which made a step 25× slower. So a trace whose magnitude falls below
-//! [`TRACE_FLOOR`] (2^-100) is set to exactly 0. It then changes any weight by at most
-//! α·|R'|·2^-100 less than MODEL.md §1.2's formula would: far below f32 resolution of a
-//! weight of ordinary size. (A deliberate, documented departure; see DEVIATIONS.)
+//! reaching zero, and subnormal arithmetic costs about a hundred times a normal
+//! operation on x86. So a trace whose magnitude falls below [`TRACE_FLOOR`] (2^-100) is
+//! set to exactly 0. It then changes any weight by at most α·|R'|·2^-100 less than
+//! MODEL.md §1.2's formula would: far below f32 resolution of a weight of ordinary
+//! size (DEVIATIONS.md, 1).
 
 /// Traces (e, e', W̿) smaller in magnitude than this are flushed to 0: 2^-100.
 pub const TRACE_FLOOR: f32 = 7.888_609e-31;
@@ -34,11 +33,25 @@ pub(crate) struct Trace<'a> {
     pub(crate) kappa: f32,
 }
 
+/// The per-input factor of eq. 14, `c_i = (1-κ)·I_i`, computed once per input row
+/// (eq. 15 uses `c = 1-κ′` for the chosen action's row).
+#[inline(always)]
+pub(crate) fn input_factor(kappa: f32, x: f32) -> f32 {
+    (1.0 - kappa) * x
+}
+
 /// Eq. 14 for one synapse: `e_ij ← κ·e_ij + (1-κ)·I_i·G_j·W_ij` (with the updated W),
-/// evaluated as `flush(κ·e + (c·G_j)·W_ij)` with `c = (1-κ)·I_i` computed once per row.
+/// evaluated as `flush(κ·e + (c·G_j)·W_ij)` with `c` from [`input_factor`]. Eq. 15 on
+/// the chosen action's row is the same with `c = 1-κ′` and W' (MODEL.md §1.2 step 9).
 #[inline(always)]
 pub(crate) fn trace(e: f32, c: f32, g: f32, w: f32, kappa: f32) -> f32 {
     flush(kappa * e + c * g * w)
+}
+
+/// Eq. 15 on the rows of the actions not chosen (Â_k = 0): `e'_jk ← flush(κ′·e'_jk)`.
+#[inline(always)]
+pub(crate) fn decay(e: f32, kappa: f32) -> f32 {
+    flush(kappa * e)
 }
 
 #[cfg(test)]
