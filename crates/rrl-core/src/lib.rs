@@ -22,8 +22,25 @@
 //! ```
 //!
 //! Features: `std` (default; the crate is `no_std` + `alloc` without it, with the same
-//! arithmetic), `serde` (serialisation of the configuration and state) and `checkpoint`
-//! (a versioned binary format for a whole network, see [`checkpoint`]).
+//! arithmetic; with it, the vector kernel is chosen by asking the CPU, and the
+//! environment variables `RRL_KERNEL` (`portable`, `avx2`, `avx512`: a narrower kernel)
+//! and `RRL_LAYOUT` (`dense`, `packed`) override the choices, see [`Layout`]; without
+//! it the kernel is the widest the build enables statically), `serde` (serialisation
+//! of the configuration and state), `checkpoint` (a versioned binary format for a
+//! whole network, see [`checkpoint`]) and `json` (a JSON export of a checkpoint).
+//!
+//! Modules: `rule` holds the learning rule, one scalar function per equation;
+//! `kernel` the storage and the passes that apply those functions (no arithmetic of
+//! its own); `network` the [`Network`] and its step, in MODEL.md §1.2's order.
+//!
+//! `unsafe` is denied workspace-wide and allowed in exactly three modules, each with
+//! `// SAFETY:` comments and tests:
+//! - `kernel::simd`: calling the step compiled for AVX2 or AVX-512 after run-time
+//!   detection (or the build's target features) has confirmed the CPU has them;
+//! - `kernel::packed_avx512`: the same for its passes, and aligned loads and stores
+//!   of a slot's 64-byte arrays;
+//! - `kernel::view`: the once-per-read refresh of the dense state behind a shared
+//!   reference (a cell filled at most once between two mutable accesses).
 #![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;

@@ -218,7 +218,7 @@ impl Arena {
     }
 
     /// Reads and validates an arena file.
-    #[cfg(feature = "std")]
+    #[cfg(feature = "fs")]
     pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, SimError> {
         let text = std::fs::read_to_string(path)?;
         Self::from_toml_str(&text)

@@ -101,7 +101,7 @@ fn builtins_load_and_unknown_names_list_the_known() {
     assert!(m.contains("room") && m.contains("clutter"), "{m}");
 }
 
-#[cfg(feature = "std")]
+#[cfg(feature = "fs")]
 #[test]
 fn from_path_reads_files_and_reports_io_errors() {
     let dir = std::env::temp_dir().join(format!("rrl-sim-test-{}", std::process::id()));

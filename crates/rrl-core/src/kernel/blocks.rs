@@ -12,10 +12,11 @@
 //! Why blocks rather than the dense `Vec<f32>` of MODEL.md §1.1: with 250 features a row
 //! is 1,000 bytes, so most rows start off a cache-line boundary, and a 16-lane load or
 //! store that straddles two lines costs about twice one that does not; and the 10
-//! features past the last full 16-lane vector ran in 4-lane and scalar loops. Aligned,
-//! padded blocks remove both (BENCHMARKS.md). A block holds four registers' worth so
-//! that four independent sums are in flight in each pass. The padding lanes hold W = e = 0 and are never
-//! reported: every per-feature value loaded for them is 0, which keeps them 0.
+//! features past the last full 16-lane vector would run in 4-lane and scalar loops.
+//! Aligned, padded blocks avoid both (BENCHMARKS.md). A block holds four registers'
+//! worth so that four independent sums are in flight in each pass. The padding lanes
+//! hold W = e = 0 and are never reported: every per-feature value loaded for them is
+//! 0, which keeps them 0.
 
 use alloc::vec::Vec;
 

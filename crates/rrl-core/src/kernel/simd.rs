@@ -11,8 +11,7 @@
 //! With `std` the CPU is asked (`is_x86_feature_detected!`); without it the kernel is
 //! the widest one the build enables statically (`-C target-feature`, `target-cpu`).
 //! The `unsafe` here is calling a function compiled for features the CPU may lack,
-//! which is sound only after the check; `packed_avx512` (the packed passes' intrinsics)
-//! and `view` hold the crate's only other `unsafe` code.
+//! which is sound only after the check (the crate doc lists every `unsafe` site).
 #![allow(unsafe_code)]
 
 /// The instruction set a step is compiled for.
