@@ -8,7 +8,7 @@
 //! 2. the other car fields (`speed`, `steering_deg`, ...);
 //! 3. `sonar_*`: one value for all five sonars (`sonar_cone_deg`, `sonar_noise`, ...);
 //! 4. `d_max`: the coding's last centre and, unless `sonar_d_max` is given, every
-//!    sonar's farthest range (MODEL.md §2 uses one `d_max` for both);
+//!    sonar's farthest range (`CarConfig::with_coding_range`, MODEL.md §2);
 //! 5. `units_per_sonar`: the coding's K;
 //! 6. `sonars`: per-sonar overrides, a list of five dicts or a dict by sonar name,
 //!    with `SonarConfig`'s field names.
@@ -234,11 +234,10 @@ pub fn from_kwargs(
     }
     let mut coding = Coding::default();
     if let Some(v) = get("d_max")? {
-        let x = float(py, "d_max", &v)?;
+        coding.d_max = float(py, "d_max", &v)?;
         if get("sonar_d_max")?.is_none() {
-            c.sonars.iter_mut().for_each(|s| s.d_max = x);
+            c = c.with_coding_range(&coding); // MODEL.md §2: one d_max for both
         }
-        coding.d_max = x;
     }
     if let Some(v) = get("units_per_sonar")? {
         coding.k = integer(py, "units_per_sonar", &v)? as usize;

@@ -15,37 +15,31 @@
 //! assert!(r == 0.8 || r == -1.0);
 //! ```
 
+//! The crate is in three rooms: `arena` (the TOML format, the shipped and generated
+//! arenas, the seeded families, the free-cell grid), `world` (the scene, the car's
+//! motion, the sonars, [`World`] and [`VecWorld`], rendering) and `control` (the
+//! coding, the teachers, schedules and the closed loop); `config` holds the car's
+//! parameters. The public paths below are re-exports and do not follow the rooms.
+
 mod arena;
-mod arena_file;
-mod builtin;
-mod car;
-mod cells;
-pub mod closed_loop;
-mod coding;
 mod config;
-mod crossing;
+mod control;
 mod error;
-pub mod families;
-mod pose;
-mod random_arena;
-pub mod render;
 mod rng;
-mod scene;
-pub mod schedule;
-mod sonar;
-pub mod teacher;
-mod vec_world;
 mod world;
 
+pub use arena::cells::CellGrid;
+pub use arena::families;
+pub use arena::random::RandomArenaParams;
 pub use arena::{Arena, Layer, Obstacle, Shape, Start};
-pub use cells::CellGrid;
-pub use coding::Coding;
 pub use config::{CarConfig, N_ACTIONS, N_SONARS, SONAR_NAMES, SonarConfig, SonarLayer};
+pub use control::coding::Coding;
+pub use control::teacher::Teacher;
+pub use control::{closed_loop, schedule, teacher};
 pub use error::SimError;
 pub use families::{FAMILIES, MAX_DRAWS};
-pub use pose::Pose2;
-pub use random_arena::RandomArenaParams;
 pub use rng::SimRng;
-pub use teacher::Teacher;
-pub use vec_world::VecWorld;
+pub use world::pose::Pose2;
+pub use world::render;
+pub use world::vec_world::VecWorld;
 pub use world::{Reading, Snapshot, StepOutcome, World};

@@ -307,3 +307,21 @@ fn vec_world_worlds_share_the_scene_and_step_like_single_worlds_with_noise() {
         other => panic!("{:?}", other.map(|v| v.len())),
     }
 }
+
+/// MODEL.md §2's one `d_max`: a coding's range becomes every sonar's, and the sonars
+/// then read that range when nothing echoes (the coding's last unit).
+#[test]
+fn a_codings_range_is_the_sonars_range() {
+    let coding = Coding::new(4, 1.5).unwrap();
+    let mut car = CarConfig::default();
+    car.sonars[2].d_min = 0.2;
+    let car = car.with_coding_range(&coding);
+    assert!(car.sonars.iter().all(|s| s.d_max == 1.5));
+    assert_eq!(car.sonars[2].d_min, 0.2, "only the range changes");
+    car.validate().unwrap();
+    let mut out = vec![0.0f32; coding.n_inputs()];
+    coding
+        .encode(&reading(false, false, [car.sonars[0].d_max; 5]), &mut out)
+        .unwrap();
+    assert_eq!(out[2 + coding.k - 1], 1.0, "no echo is the last unit");
+}

@@ -139,11 +139,25 @@ struct Sim {
     reward: Option<f32>,
 }
 
+/// The coding the binary runs (`SensorCoding::default()`), as the simulator's `Coding`.
+fn coding() -> Coding {
+    let onboard = SensorCoding::default();
+    Coding {
+        k: onboard.k,
+        d_max: onboard.d_max,
+    }
+}
+
+/// The simulated car, with the sonars' range of that coding (MODEL.md §2).
+fn car() -> CarConfig {
+    CarConfig::default().with_coding_range(&coding())
+}
+
 impl Sim {
     fn new(seed: u64) -> Self {
         let arena = Arena::builtin("room").unwrap();
         Self {
-            world: World::new(&arena, CarConfig::default(), seed).unwrap(),
+            world: World::new(&arena, car(), seed).unwrap(),
             teacher: Teacher::policy3b(),
             reward: None,
         }
@@ -265,7 +279,7 @@ fn a_checkpoint_trained_in_simulation_is_loaded_with_init_and_used() {
     let ck = dir.join("robot.ckpt");
     // Train in simulation (closed_loop::run, policy 3B) and save it.
     let arena = Arena::builtin("room").unwrap();
-    let mut world = World::new(&arena, CarConfig::default(), 1).unwrap();
+    let mut world = World::new(&arena, car(), 1).unwrap();
     let mut trained = Network::new(NetworkConfig::paper(), 11).unwrap();
     let cfg = LoopConfig {
         steps: 300,
@@ -273,14 +287,7 @@ fn a_checkpoint_trained_in_simulation_is_loaded_with_init_and_used() {
         record_g: false,
     };
     let schedule = Teacher::policy3b().into();
-    closed_loop::run(
-        &mut world,
-        &mut trained,
-        &Coding::default(),
-        &schedule,
-        &cfg,
-    )
-    .unwrap();
+    closed_loop::run(&mut world, &mut trained, &coding(), &schedule, &cfg).unwrap();
     let sim_bytes = checkpoint::encode(&trained);
     checkpoint::write_atomic(&sim_ck, &sim_bytes).unwrap();
 

@@ -4,7 +4,7 @@ use serde::Deserialize;
 
 use crate::arena::{Arena, Layer, Obstacle, Shape, Start};
 use crate::error::SimError;
-use crate::pose::Pose2;
+use crate::world::pose::Pose2;
 
 fn layer_both() -> Layer {
     Layer::Both

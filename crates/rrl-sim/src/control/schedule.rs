@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::teacher::Teacher;
 use crate::error::SimError;
-use crate::teacher::Teacher;
 
 /// When a stage ends.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -40,10 +40,17 @@
 //! and `both` obstacles; the up sonar hears `tall` and `both` ones. A `tall`
 //! obstacle (a table top) does not stop the car, which drives under it.
 
+pub(crate) mod builtin;
+pub(crate) mod cells;
+pub(crate) mod crossing;
+pub mod families;
+pub(crate) mod file;
+pub(crate) mod random;
+
 use serde::Deserialize;
 
 use crate::error::SimError;
-use crate::pose::Pose2;
+use crate::world::pose::Pose2;
 
 /// Which sensors and bodies an obstacle interacts with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -213,7 +220,7 @@ impl Arena {
     /// Parses and validates an arena in the TOML format of this module.
     /// Syntax errors carry toml's line and column; semantic errors name the field.
     pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
-        let file: crate::arena_file::ArenaFile = toml::from_str(text)?;
+        let file: crate::arena::file::ArenaFile = toml::from_str(text)?;
         file.resolve()
     }
 
@@ -230,7 +237,7 @@ impl Arena {
         obstacles: Vec<Obstacle>,
         starts: Vec<Start>,
     ) -> Result<Self, SimError> {
-        crate::arena_file::validate_parts(name, obstacles, starts)
+        crate::arena::file::validate_parts(name, obstacles, starts)
     }
 
     /// True when the point (m) is inside a floor-level obstacle.

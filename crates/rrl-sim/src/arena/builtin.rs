@@ -5,10 +5,10 @@ use crate::error::SimError;
 
 /// `(name, TOML text)` of every shipped arena.
 const BUILTINS: [(&str, &str); 4] = [
-    ("room", include_str!("../arenas/room.toml")),
-    ("lab", include_str!("../arenas/lab.toml")),
-    ("corridor", include_str!("../arenas/corridor.toml")),
-    ("clutter", include_str!("../arenas/clutter.toml")),
+    ("room", include_str!("../../arenas/room.toml")),
+    ("lab", include_str!("../../arenas/lab.toml")),
+    ("corridor", include_str!("../../arenas/corridor.toml")),
+    ("clutter", include_str!("../../arenas/clutter.toml")),
 ];
 
 impl Arena {

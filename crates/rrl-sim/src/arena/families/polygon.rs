@@ -14,7 +14,7 @@
 use super::furnished::add_box;
 use super::layout::{Draft, Rect, count, point_in};
 use crate::arena::Layer;
-use crate::crossing::distance2_to_segment;
+use crate::arena::crossing::distance2_to_segment;
 use crate::rng::{SimRng, index, uniform, uniform_in};
 
 /// Least gap (m) between a low box and a wall or another box.

@@ -9,10 +9,10 @@
 
 use rrl_core::Network;
 
-use crate::coding::Coding;
 use crate::config::N_SONARS;
+use crate::control::coding::Coding;
+use crate::control::schedule::{Progress, Schedule};
 use crate::error::SimError;
-use crate::schedule::{Progress, Schedule};
 use crate::world::World;
 
 /// Errors of a closed-loop run: the simulator's or the network's.

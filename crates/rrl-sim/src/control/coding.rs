@@ -7,7 +7,7 @@
 //! `k = 0..K`, and `sigma = d_max / (2 (K - 1))`. Ranges beyond `d_max` are
 //! coded as `d_max`. With the defaults (K = 4, d_max = 3 m) `n_inputs() = 22`.
 
-use crate::config::N_SONARS;
+use crate::config::{CarConfig, N_SONARS};
 use crate::error::{SimError, check_range};
 use crate::world::Reading;
 
@@ -85,5 +85,27 @@ impl Coding {
             rrl_core::Error::InvalidReading { sonar } => SimError::InvalidReading { sonar },
             e => SimError::config("coding", e.to_string()),
         })
+    }
+}
+
+impl CarConfig {
+    /// The car with every sonar's farthest range (`SonarConfig::d_max`) set to the
+    /// coding's `d_max`: MODEL.md §2 uses one `d_max` for both the coding's last centre
+    /// and the range beyond which a sonar hears no echo, so a coding of a longer or
+    /// shorter range comes with sonars of that range. A caller that sets the sonars'
+    /// range on its own (rrl's `sonar_d_max`) does not call this.
+    ///
+    /// ```
+    /// use rrl_sim::{CarConfig, Coding};
+    /// let coding = Coding::new(4, 5.0).unwrap();
+    /// let car = CarConfig::default().with_coding_range(&coding);
+    /// assert!(car.sonars.iter().all(|s| s.d_max == 5.0));
+    /// ```
+    #[must_use]
+    pub fn with_coding_range(mut self, coding: &Coding) -> Self {
+        for s in &mut self.sonars {
+            s.d_max = coding.d_max;
+        }
+        self
     }
 }

@@ -15,9 +15,9 @@
 
 use crate::arena::{Arena, Start};
 use crate::config::{CarConfig, N_ACTIONS};
-use crate::pose::Pose2;
 use crate::rng::{SimRng, index};
 use crate::world::World;
+use crate::world::pose::Pose2;
 
 use super::layout::Rect;
 use super::layout::point_in;

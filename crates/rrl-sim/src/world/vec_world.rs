@@ -1,8 +1,8 @@
 //! [`VecWorld`]: N independent worlds stepped in one call (for vector envs).
 
 use crate::arena::Arena;
-use crate::coding::Coding;
 use crate::config::CarConfig;
+use crate::control::coding::Coding;
 use crate::error::SimError;
 use crate::world::{Reading, StepOutcome, World};
 

@@ -3,8 +3,8 @@
 
 use std::collections::VecDeque;
 
+use crate::arena::crossing::segment_meets;
 use crate::arena::{Arena, Layer, Start};
-use crate::crossing::segment_meets;
 use crate::error::SimError;
 
 /// A square grid over an arena's bounds, for coverage measures ("the share of the

@@ -22,7 +22,7 @@ use rapier2d::parry::query::Ray;
 
 use crate::config::{CarConfig, N_SONARS, SonarConfig};
 use crate::rng::{SimRng, gaussian, uniform};
-use crate::scene::Scene;
+use crate::world::scene::Scene;
 
 /// Precomputed ray origins and directions in the car frame.
 #[derive(Clone, Debug)]

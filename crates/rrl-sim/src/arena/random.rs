@@ -2,8 +2,8 @@
 
 use crate::arena::{Arena, Layer, Obstacle, Shape, Start};
 use crate::error::{SimError, check_range};
-use crate::pose::Pose2;
 use crate::rng::{index, seeded, uniform, uniform_in};
+use crate::world::pose::Pose2;
 
 /// Parameters of [`Arena::random`]. Lengths in metres.
 #[derive(Clone, Debug, PartialEq)]

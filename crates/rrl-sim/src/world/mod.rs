@@ -1,18 +1,25 @@
 //! The world: an arena's scene, one car and the world's generator, in the
 //! functional env shape (reset → reading, step(action) → outcome).
 
+pub(crate) mod car;
+pub(crate) mod pose;
+pub mod render;
+pub(crate) mod scene;
+pub(crate) mod sonar;
+pub(crate) mod vec_world;
+
 use rapier2d::parry::math::{Pose, Vector};
 use rapier2d::parry::shape::Cuboid;
 use std::sync::Arc;
 
 use crate::arena::{Arena, Start};
-use crate::car::Kinematics;
 use crate::config::{CarConfig, N_ACTIONS, N_SONARS};
 use crate::error::SimError;
-use crate::pose::Pose2;
 use crate::rng::{SimRng, index, seeded, uniform_in};
-use crate::scene::Scene;
-use crate::sonar::SonarArray;
+use crate::world::car::Kinematics;
+use crate::world::pose::Pose2;
+use crate::world::scene::Scene;
+use crate::world::sonar::SonarArray;
 
 /// What the car senses: bumpers (touched during the last step) and sonar ranges.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -17,7 +17,7 @@ use rapier2d::parry::query::NonlinearRigidMotion;
 use rapier2d::parry::shape::{Cuboid, Shape};
 
 use crate::config::CarConfig;
-use crate::scene::{CastHit, Motion, Scene};
+use crate::world::scene::{CastHit, Motion, Scene};
 
 /// Largest rotation (rad) of one non-linear shape cast; faster turns use more sub-motions.
 const MAX_TURN_PER_CAST: f32 = 0.25;
