@@ -1,25 +1,19 @@
-//! Python bindings of rrl (`rrl._rrl`). Files mirror the core's public modules
-//! (`config`, `error`, `network`, `state`) and the simulator's (`arena`,
-//! `car_config` for the sim's `config`, `coding`, `render`, `teacher`, `vec_world`,
-//! `world`, `closed_loop`); no learning or physics logic lives here.
+//! Python bindings of rrl (`rrl._rrl`). `core/` mirrors rrl-core's public modules
+//! (`config`, `network`, `state`) and `sim/` rrl-sim's (`arena`, `car_config` for the
+//! sim's `config`, `coding`, `render`, `teacher`, `vec_world`, `world`,
+//! `closed_loop`), one file each; `error` maps the errors of both to the named
+//! exceptions. No learning or physics logic lives here.
 
-mod arena;
-mod car_config;
-mod closed_loop;
-mod coding;
-mod config;
+mod core;
 mod error;
-mod network;
-mod render;
-mod state;
-mod teacher;
-mod vec_world;
-mod world;
+mod sim;
 
 use pyo3::prelude::*;
 
 #[pymodule]
 fn _rrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    use crate::core::{config, network, state};
+    use crate::sim::{arena, car_config, closed_loop, coding, render, teacher, vec_world, world};
     error::register(m)?;
     config::register(m)?;
     network::register(m)?;

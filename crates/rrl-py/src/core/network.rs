@@ -5,9 +5,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rrl_core::{Network, NetworkConfig};
 
-use crate::config;
+use crate::core::config;
+use crate::core::state;
 use crate::error::{IntoPyResult, Kind, raise, to_py};
-use crate::state;
 
 /// The learning controller of MODEL.md §1: `Network(n_inputs=22, n_features=250,
 /// n_actions=6, seed=0, **params)`, params named as in MODEL.md §1 (`alpha`, `lambda_`, ...).

@@ -7,10 +7,10 @@ use pyo3::types::PyDict;
 use rrl_sim::closed_loop::{self, LoopConfig, LoopError};
 use rrl_sim::schedule::{Schedule, Stage, Until};
 
+use crate::core::network::PyNetwork;
 use crate::error::{Kind, raise, sim_to_py, to_py};
-use crate::network::PyNetwork;
-use crate::teacher::PyTeacher;
-use crate::world::PyWorld;
+use crate::sim::teacher::PyTeacher;
+use crate::sim::world::PyWorld;
 
 /// `None` → forever; `{"steps": n}`; `{"hit_rate_below": {"rate": r, "window": w}}`.
 fn until(py: Python<'_>, i: usize, spec: Option<&Bound<'_, PyDict>>) -> PyResult<Until> {

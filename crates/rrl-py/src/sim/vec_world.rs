@@ -5,10 +5,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrl_sim::{Coding, N_SONARS, StepOutcome, VecWorld};
 
-use crate::config;
+use crate::core::config;
 use crate::error::{IntoPyResult, Kind, raise, sim_to_py};
-use crate::teacher::{PyTeacher, r_to_f64};
-use crate::world::{N_RAW, PyWorld, action_of, raw_into};
+use crate::sim::teacher::{PyTeacher, r_to_f64};
+use crate::sim::world::{N_RAW, PyWorld, action_of, raw_into};
 
 /// `VecWorld(num_worlds, arena="room", seed=0, **config)`: `num_worlds` independent
 /// worlds on one arena and config (the keywords of `World`); world `i` is seeded

@@ -4,8 +4,8 @@ use numpy::{PyArray1, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::error::{Kind, raise};
-use crate::vec_world::PyVecWorld;
-use crate::world::PyWorld;
+use crate::sim::vec_world::PyVecWorld;
+use crate::sim::world::PyWorld;
 
 /// Largest image side accepted (pixels).
 const MAX_SIDE: usize = 8192;

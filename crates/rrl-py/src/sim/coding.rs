@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use rrl_sim::{Coding, Reading};
 
 use crate::error::{IntoPyResult, Kind, raise};
-use crate::world::PyReading;
+use crate::sim::world::PyReading;
 
 /// `Coding(k=4, d_max=3.0)`: bumpers, then `k` Gaussian units per sonar over
 /// `[0, d_max]` (m); `n_inputs = 2 + 5 k`.

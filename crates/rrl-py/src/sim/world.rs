@@ -6,10 +6,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rrl_sim::{Coding, N_SONARS, Pose2, Reading, Snapshot, StepOutcome, World};
 
-use crate::arena::{self, PyArena};
-use crate::car_config;
-use crate::coding::{PyCoding, encode_into};
 use crate::error::{IntoPyResult, Kind, raise};
+use crate::sim::arena::{self, PyArena};
+use crate::sim::car_config;
+use crate::sim::coding::{PyCoding, encode_into};
 
 /// Length of a raw observation: `bumper_front, bumper_rear`, then the five sonar ranges (m).
 pub const N_RAW: usize = 2 + N_SONARS;
@@ -264,7 +264,7 @@ impl PyWorld {
         seed: Option<&Bound<'_, PyAny>>,
         config: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let seed = crate::config::seed(py, "seed", seed)?.unwrap_or(0);
+        let seed = crate::core::config::seed(py, "seed", seed)?.unwrap_or(0);
         let room = pyo3::types::PyString::new(py, "room");
         let (arena, car, coding) = Self::build(py, arena.unwrap_or(room.as_any()), config)?;
         let inner = World::new(&arena, car, seed).py()?;
@@ -279,7 +279,7 @@ impl PyWorld {
     /// `seed` is given) and returns the reading there (bumpers clear).
     #[pyo3(signature = (seed=None))]
     fn reset(&mut self, py: Python<'_>, seed: Option<&Bound<'_, PyAny>>) -> PyResult<PyReading> {
-        let seed = crate::config::seed(py, "seed", seed)?;
+        let seed = crate::core::config::seed(py, "seed", seed)?;
         if let Some(s) = seed {
             self.seed = s;
         }

@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use rrl_sim::{SimError, Teacher};
 
 use crate::error::{IntoPyResult, Kind, raise, sim_to_py, sim_to_py_in};
-use crate::world::PyReading;
+use crate::sim::world::PyReading;
 
 /// A teacher: `Teacher("3b")` (a shipped policy: `policy1`, `policy2`, `policy3a`,
 /// `policy3b`, `exploration`, also `1`, `2`, `3A`, `3B`), `Teacher.from_toml(text)`,

@@ -9,8 +9,8 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 use rrl_core::{NetworkConfig, NetworkState};
 
+use crate::core::network::array_of;
 use crate::error::{Kind, raise, to_py};
-use crate::network::array_of;
 
 /// MODEL.md §1.1's keys, in its order.
 pub const KEYS: [&str; 14] = [
