@@ -81,7 +81,7 @@ pub const MAX_INTERNAL: f32 = 1e9;
 /// |R| ≤ [`MAX_REWARD`], an ordinary next step stays far inside that bound.
 pub const MAX_PREDICTION: f32 = 1e8;
 pub use error::Error;
-pub use kernel::synapses::Layout;
+pub use kernel::layout::Layout;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;
 pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};

@@ -20,6 +20,7 @@
 pub(crate) mod blocks;
 pub(crate) mod deferred;
 pub(crate) mod dense;
+pub(crate) mod layout;
 pub(crate) mod learn_scratch;
 pub(crate) mod output;
 pub(crate) mod packed;

@@ -2,9 +2,10 @@
 //! the one place from which MODEL.md §1.1's dense arrays are built and written back.
 
 use crate::kernel::deferred::Deferred;
+use crate::kernel::layout::Layout;
 use crate::kernel::output::Output;
 use crate::kernel::simd::Kernel;
-use crate::kernel::synapses::{Layout, Synapses};
+use crate::kernel::synapses::Synapses;
 use crate::{Error, NetworkConfig, NetworkState};
 
 /// The step's own layouts of the four matrices (`Network::state` writes them back).

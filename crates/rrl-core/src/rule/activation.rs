@@ -17,7 +17,28 @@ pub(crate) fn power(x: f32, scale: f32) -> f32 {
     }
 }
 
-/// A.2 then A.1 for every unit: `θ_j = max(max_z_j, Z_j) - offset`;
+/// A.2 for one unit: `θ_j = max(max_z_j, Z_j) - offset` (the current Z_j counts
+/// towards its own threshold).
+#[inline(always)]
+pub(crate) fn threshold(max_z: f32, z: f32, offset: f32) -> f32 {
+    max_z.max(z) - offset
+}
+
+/// A.1 for one unit, the paper's h_j: `F_j = 0` if `Z_j ≤ 0`, `F_j = Z_j` if
+/// `Z_j ≥ θ_j`, else `F_j = θ_j·(Z_j/θ_j)^scale`, which `below` computes (called only
+/// on that branch).
+#[inline(always)]
+pub(crate) fn activity(z: f32, theta: f32, below: impl FnOnce() -> f32) -> f32 {
+    if z <= 0.0 {
+        0.0
+    } else if z >= theta {
+        z
+    } else {
+        below()
+    }
+}
+
+/// A.2 then A.1 for every unit ([`threshold`], [`activity`]): `θ_j = max(max_z_j, Z_j) - offset`;
 /// `F_j = 0` if `Z_j ≤ 0`, `F_j = Z_j` if `Z_j ≥ θ_j`, else `F_j = θ_j·(Z_j/θ_j)^scale`.
 ///
 /// `max_z` is only read here; [`raise_threshold`] stores the new maxima once the step
@@ -39,14 +60,8 @@ pub(crate) fn activate(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, sca
         }),
         _ => {
             for ((&zj, &mz), fj) in z.iter().zip(max_z).zip(f.iter_mut()) {
-                let theta = mz.max(zj) - offset; // A.2
-                *fj = if zj <= 0.0 {
-                    0.0
-                } else if zj >= theta {
-                    zj
-                } else {
-                    theta * power(zj / theta, scale) // A.1
-                };
+                let theta = threshold(mz, zj, offset); // A.2
+                *fj = activity(zj, theta, || theta * power(zj / theta, scale)); // A.1
             }
         }
     }
@@ -56,15 +71,9 @@ pub(crate) fn activate(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, sca
 #[inline(always)]
 fn select(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, pow: impl Fn(f32) -> f32) {
     for ((&zj, &mz), fj) in z.iter().zip(max_z).zip(f.iter_mut()) {
-        let theta = mz.max(zj) - offset; // A.2
-        let below = theta * pow(zj / theta); // A.1
-        *fj = if zj <= 0.0 {
-            0.0
-        } else if zj >= theta {
-            zj
-        } else {
-            below
-        };
+        let theta = threshold(mz, zj, offset); // A.2
+        let below = theta * pow(zj / theta); // computed for every unit, so it vectorises
+        *fj = activity(zj, theta, || below); // A.1
     }
 }
 

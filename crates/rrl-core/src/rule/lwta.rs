@@ -117,7 +117,25 @@ fn van_herk(x: &[f32], r: usize, s: &mut WindowScratch, out: &mut [f32]) {
     }
 }
 
-/// Eq. 2: `winner_j` iff `F_j > 0` and `F_j ≥ F_m` for every `|m - j| ≤ N` (ties all win).
+/// Eq. 2 for one unit: it wins when `F_j > 0` and `F_j` is the largest activity
+/// within reach N (`local_max`, which includes F_j itself).
+#[inline(always)]
+pub(crate) fn wins(f: f32, local_max: f32) -> bool {
+    f > 0.0 && f >= local_max
+}
+
+/// Eq. 3 for a unit that did not win: `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}` when a
+/// winner is that close (`winners_max` > 0), else 0.
+#[inline(always)]
+pub(crate) fn enhanced(winners_max: f32, gamma: f32) -> f32 {
+    if winners_max > 0.0 {
+        gamma * winners_max
+    } else {
+        0.0
+    }
+}
+
+/// Eq. 2 ([`wins`]) for every unit: `winner_j` iff `F_j > 0` and `F_j ≥ F_m` for every `|m - j| ≤ N` (ties all win).
 /// `local_max` is scratch that receives the window maxima.
 #[inline(always)]
 pub(crate) fn winners(
@@ -129,11 +147,11 @@ pub(crate) fn winners(
 ) {
     window_max(f, n, s, local_max);
     for ((w, &fj), &mx) in win.iter_mut().zip(f).zip(local_max.iter()) {
-        *w = fj > 0.0 && fj >= mx;
+        *w = wins(fj, mx);
     }
 }
 
-/// Eq. 3: `G_j = F_j` for a winner; otherwise `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}`
+/// Eq. 3 ([`enhanced`]) for every unit: `G_j = F_j` for a winner; otherwise `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}`
 /// where such an m exists, else 0. `tmp` is scratch of length n_feat.
 #[inline(always)]
 pub(crate) fn contrast(
@@ -153,7 +171,7 @@ pub(crate) fn contrast(
     window_max(g, n_local, s, tmp);
     for ((gj, &wj), &mx) in g.iter_mut().zip(win).zip(tmp.iter()) {
         if !wj {
-            *gj = if mx > 0.0 { gamma * mx } else { 0.0 };
+            *gj = enhanced(mx, gamma);
         }
     }
 }
