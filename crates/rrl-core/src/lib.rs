@@ -27,7 +27,7 @@
 //! and `RRL_LAYOUT` (`dense`, `packed`) override the choices, see [`Layout`]; without
 //! it the kernel is the widest the build enables statically), `serde` (serialisation
 //! of the configuration and state), `checkpoint` (a versioned binary format for a
-//! whole network, see [`checkpoint`]) and `json` (a JSON export of a checkpoint).
+//! whole network, see `checkpoint`) and `json` (a JSON export of a checkpoint).
 //!
 //! Modules: `rule` holds the learning rule, one scalar function per equation;
 //! `kernel` the storage and the passes that apply those functions (no arithmetic of

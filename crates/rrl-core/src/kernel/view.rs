@@ -2,7 +2,7 @@
 //!
 //! The step keeps some arrays in layouts of its own (W' and e' action-major, see
 //! `output`), so the dense arrays of [`NetworkState`] fall behind after a step.
-//! [`StateView::get`] writes them back the first time the state is read after a step:
+//! [`StateView::try_get`] writes them back the first time the state is read after a step:
 //! the step pays nothing for a state nobody reads, and `Network::state` still returns
 //! a plain `&NetworkState`. Until the first read they are not even allocated, so a
 //! network on a robot that never reads its state holds one copy of each matrix.

@@ -9,7 +9,7 @@ use super::Network;
 
 impl Network {
     /// The step proper, on checked inputs. Everything that can fail is checked before
-    /// the state changes. Inlined into each [`Kernel::run`] copy, so that it is
+    /// the state changes. Inlined into each `Kernel::run` copy, so that it is
     /// vectorised for that kernel.
     #[inline(always)]
     pub(super) fn step_inner(
