@@ -1,11 +1,12 @@
 //! Bindings of rrl-sim, one file per module they bind: `arena` (`Arena`, families),
 //! `car_config` (the sim's `config`: `CarConfig` and the coding as keywords), `coding`,
-//! `teacher`, `world`, `vec_world`, `render` and `closed_loop`.
+//! `teacher`, `world` with `reading`, `vec_world`, `render` and `closed_loop`.
 
 pub(crate) mod arena;
 pub(crate) mod car_config;
 pub(crate) mod closed_loop;
 pub(crate) mod coding;
+pub(crate) mod reading;
 pub(crate) mod render;
 pub(crate) mod teacher;
 pub(crate) mod vec_world;
