@@ -237,8 +237,8 @@ fn at(x: &[f32], i: u32) -> f32 {
 }
 
 /// Eq. 24 and the column sums on the packed layout, after the previous step's eq. 14
-/// when `trace` is given: as `dense::learn_in` (which prepares `sc` and inverts the
-/// sums), lane by lane. `c` holds `(1-κ)·I_i` of the pending trace, per input.
+/// when `TRACE`: as `dense::learn_in`, lane by lane (the caller, `synapses`, prepares
+/// `scratch` and inverts the sums). `c` holds `(1-κ)·I_i` of the pending trace, per input.
 #[inline(always)]
 pub(crate) fn learn<const TRACE: bool>(
     p: &mut Packed,
