@@ -22,37 +22,40 @@
 //! ```
 //!
 //! Features: `std` (default; the crate is `no_std` + `alloc` without it, with the same
-//! arithmetic), `serde` (serialisation of the configuration and state) and `checkpoint`
-//! (a versioned binary format for a whole network, see [`checkpoint`]).
+//! arithmetic; with it, the vector kernel is chosen by asking the CPU, and the
+//! environment variables `RRL_KERNEL` (`portable`, `avx2`, `avx512`: a narrower kernel)
+//! and `RRL_LAYOUT` (`dense`, `packed`) override the choices, see [`Layout`]; without
+//! it the kernel is the widest the build enables statically), `serde` (serialisation
+//! of the configuration and state), `checkpoint` (a versioned binary format for a
+//! whole network, see `checkpoint`) and `json` (a JSON export of a checkpoint).
+//!
+//! Modules: `rule` holds the learning rule, one scalar function per equation;
+//! `kernel` the storage and the passes that apply those functions (no arithmetic of
+//! its own); `network` the [`Network`] and its step, in MODEL.md §1.2's order.
+//!
+//! `unsafe` is denied workspace-wide and allowed in exactly three modules, each with
+//! `// SAFETY:` comments and tests:
+//! - `kernel::simd`: calling the step compiled for AVX2 or AVX-512 after run-time
+//!   detection (or the build's target features) has confirmed the CPU has them;
+//! - `kernel::packed_avx512`: the same for its passes, and aligned loads and stores
+//!   of a slot's 64-byte arrays;
+//! - `kernel::view`: the once-per-read refresh of the dense state behind a shared
+//!   reference (a cell filled at most once between two mutable accesses).
 #![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;
 
-mod activation;
-mod blocks;
 #[cfg(feature = "checkpoint")]
 pub mod checkpoint;
 pub mod coding;
 mod config;
-mod deferred;
-mod eligibility;
 mod error;
-mod learn_scratch;
-mod lwta;
+mod kernel;
 mod memory;
 mod network;
-mod output;
-mod packed;
-#[cfg(target_arch = "x86_64")]
-mod packed_avx512;
-mod predictor;
-mod projection;
 mod rng;
-mod simd;
-mod solidification;
+mod rule;
 mod state;
-mod synapses;
-mod view;
 
 pub use config::{MAX_RATE, MAX_SYNAPSES, MAX_TAU, NetworkConfig};
 
@@ -78,10 +81,10 @@ pub const MAX_INTERNAL: f32 = 1e9;
 /// |R| ≤ [`MAX_REWARD`], an ordinary next step stays far inside that bound.
 pub const MAX_PREDICTION: f32 = 1e8;
 pub use error::Error;
+pub use kernel::layout::Layout;
 pub use network::{Network, StepReport};
 pub use rng::NoiseRng;
 pub use state::{NetworkState, STATE_BOUNDS, SUM_TOLERANCE};
-pub use synapses::Layout;
 
 /// Action indices of MODEL.md §3: `{Left, Straight, Right} × {Forward, Reverse}`.
 pub mod actions {

@@ -1,0 +1,88 @@
+//! Weight solidification (eq. 21-23): features that keep earning positive internal
+//! reinforcement lose plasticity, so what they learned is not overwritten
+//! (MODEL.md §1.2 step 7.3).
+
+/// Eq. 21-22 for one feature: `R̄_j ← R̄_j + max(R', 0)·g_j`, with `r_pos = max(R', 0)`
+/// (eq. 22's thresh) and `g` the previous step's G_j.
+#[inline(always)]
+pub(crate) fn accumulated(solid: f32, r_pos: f32, g: f32) -> f32 {
+    solid + r_pos * g
+}
+
+/// Eq. 21-22 ([`accumulated`]) for every active feature; eq. 23: `M_j = exp(-accum_rate·R̄_j)`.
+///
+/// `modulation` caches M. It changes only where R̄ changes (R' > 0 and g_j ≠ 0), so only
+/// those entries are recomputed; the cache equals eq. 23 applied to every j.
+/// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing).
+#[inline(always)]
+pub(crate) fn accumulate(
+    solid: &mut [f32],
+    modulation: &mut [f32],
+    g_prev: &[f32],
+    act_prev: &[u32],
+    r_internal: f32,
+    accum_rate: f32,
+) {
+    let r_pos = r_internal.max(0.0); // eq. 22
+    if r_pos == 0.0 {
+        return; // R̄ += 0·g changes nothing
+    }
+    for &j in act_prev {
+        let j = j as usize;
+        let before = solid[j];
+        solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
+        if solid[j] != before {
+            modulation[j] = plasticity(solid[j], accum_rate); // unchanged R̄, unchanged M
+        }
+    }
+}
+
+/// The smallest plasticity: 2^-100. MODEL.md §1.2 requires `0 < M_j ≤ 1`, but eq. 23 in f32
+/// reaches subnormals once `accum_rate·R̄_j > 87` and 0 past 103 (a long run of a
+/// well-used feature gets there). M is held at this floor instead, which keeps the
+/// invariant and keeps subnormals off the hot path; such a feature is frozen either way.
+pub const MIN_PLASTICITY: f32 = 7.888_609e-31;
+
+/// Beyond this exponent eq. 23 is below [`MIN_PLASTICITY`]: `exp(-70) < 4·10^-31 < 2^-100`.
+const FLOORED_BEYOND: f32 = 70.0;
+
+/// Eq. 23 for one unit, floored at [`MIN_PLASTICITY`].
+///
+/// Where `exp` would be below the floor anyway, the floor is returned without calling
+/// it: `libm::expf` computes an f32 subnormal on its way to an underflowing result,
+/// which costs ~100 cycles on x86. The result is the same.
+#[inline]
+pub(crate) fn plasticity(solid: f32, accum_rate: f32) -> f32 {
+    let x = accum_rate * solid;
+    if x > FLOORED_BEYOND {
+        MIN_PLASTICITY
+    } else {
+        libm::expf(-x).max(MIN_PLASTICITY)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_positive_internal_reinforcement_solidifies() {
+        let mut s = [0.0, 1.0];
+        let mut m = [1.0, plasticity(1.0, 0.05)];
+        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05);
+        assert_eq!(s, [0.0, 1.0]);
+        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05);
+        assert_eq!(s, [0.2, 1.0]);
+        assert_eq!(m[0], libm::expf(-0.05 * 0.2));
+        assert_eq!(m[1], libm::expf(-0.05));
+        assert_eq!(plasticity(1.0e6, 0.05), MIN_PLASTICITY);
+        // The short cut returns what eq. 23 with the floor gives.
+        for x in [69.0f32, 69.5, 70.0, 70.001, 80.0, 87.5, 104.0] {
+            assert_eq!(
+                plasticity(x, 1.0),
+                libm::expf(-x).max(MIN_PLASTICITY),
+                "{x}"
+            );
+        }
+    }
+}
