@@ -54,6 +54,10 @@ def _folder_name(stem: str, cfg: Any, args: argparse.Namespace, seed: bool) -> s
 def cmd_run(args: argparse.Namespace) -> int:
     from ..runs import run
 
+    if args.watch_speed is not None and not args.watch_speed > 0:
+        print("rrl: --watch-speed must be positive (steps per second)", file=sys.stderr)
+        return 2
+
     r = run(_resolved(args), allow_python=args.allow_python)
     # A file that does not name its experiment is named by its file name.
     name = r.config.name if r.config.name != "experiment" else Path(args.config).stem
@@ -74,6 +78,49 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     r.save(out, overwrite=args.overwrite, extra=None if args.no_plots else figures)
     print(f"wrote {out}")
+    if args.watch:
+        _watch(r, args.watch_speed)
+    return 0
+
+
+def _watch(r: Any, speed: float | None) -> None:
+    """``rrl run --watch``: play the finished run in the live view (it is saved first,
+    so that closing the window or Ctrl-C costs nothing)."""
+    from .. import live
+
+    display = live.display.auto_display(f"rrl: {r.config.name}")
+    if display is None:
+        print(
+            f"rrl: --watch: no window can open here ({live.display_problem()}); "
+            "the run is saved, nothing is shown",
+            file=sys.stderr,
+        )
+        return
+    try:
+        live.watch(r, speed=speed, display=display)
+    finally:
+        display.close()
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from ..formats import export_run
+
+    path = export_run(args.run, args.out)
+    print(f"wrote {path}")
+    return 0
+
+
+def cmd_import(args: argparse.Namespace) -> int:
+    from ..formats import import_bag
+
+    drive = import_bag(args.bag, args.map, args.out)
+    skipped = drive.attrs.get("skipped", {})
+    counts = ", ".join(f"{a} {n}" for a, n in drive.attrs.get("actions", {}).items())
+    print(
+        f"{len(drive)} steps ({counts}); left out: {skipped.get('stops', 0)} stop commands, "
+        f"{skipped.get('before_sensors', 0)} before every sensor had spoken"
+    )
+    print(f"wrote {args.out}")
     return 0
 
 

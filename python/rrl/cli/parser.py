@@ -6,7 +6,15 @@ from __future__ import annotations
 import argparse
 
 from .. import __version__
-from .commands import cmd_demo, cmd_plot, cmd_reproduce, cmd_run, cmd_sweep
+from .commands import (
+    cmd_demo,
+    cmd_export,
+    cmd_import,
+    cmd_plot,
+    cmd_reproduce,
+    cmd_run,
+    cmd_sweep,
+)
 
 EPILOG = """examples:
   rrl demo                                     learn collision avoidance in `room`, write figures
@@ -71,6 +79,18 @@ def parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     r.add_argument("--gif", action="store_true", help="also write an animated GIF of the car")
+    r.add_argument(
+        "--watch",
+        action="store_true",
+        help="show the run in a live view (the car, its sonar cones and echoes, bumpers, "
+        "trail and the learning curve); the run's results are the same as without it",
+    )
+    r.add_argument(
+        "--watch-speed",
+        type=float,
+        metavar="STEPS_PER_S",
+        help="--watch: control steps shown per second (default: as fast as drawing allows)",
+    )
     r.set_defaults(func=cmd_run)
 
     s = sub.add_parser("sweep", help="run an experiment over seeds and a parameter grid")
@@ -114,6 +134,33 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("--workers", type=int, help="--full: processes (default: every core)")
     rp.add_argument("--preset", help="without --full: the preset to run (paper)")
     rp.set_defaults(func=cmd_reproduce)
+
+    ex = sub.add_parser(
+        "export",
+        help="write a run directory as an MCAP file of ROS 2 messages (for Foxglove)",
+        description="Writes the run's sonars (sensor_msgs/msg/Range), bumpers, pose (tf, "
+        "nav_msgs/msg/Odometry), actions and R, R' as ROS 2 messages at the control period. "
+        "Needs the ROS extra: pip install 'rrl[ros]'. Open the file in Foxglove with the "
+        "layout rrl/formats/foxglove_layout.json.",
+    )
+    ex.add_argument("run", help="a run directory (rrl run --out ...)")
+    ex.add_argument("--format", choices=("mcap",), default="mcap", help="file format (mcap)")
+    ex.add_argument("-o", "--out", help="the file to write (default <run>.mcap beside the run)")
+    ex.set_defaults(func=cmd_export)
+
+    im = sub.add_parser(
+        "import",
+        help="read a ROS 2 bag or MCAP recording of a robot into an rrl drive (Parquet)",
+        description="Reads ranges, bumpers and velocity commands (geometry_msgs/msg/Twist, "
+        "mapped to the nearest of the six actions) through a TOML mapping of topics to "
+        "sensors into a Parquet file of rrl's sensor columns and an action column. Needs "
+        "the ROS extra: pip install 'rrl[ros]'. Example mapping: "
+        "rrl/formats/mapping.example.toml.",
+    )
+    im.add_argument("bag", help="a ROS 2 bag folder, an .mcap file or a ROS 1 .bag")
+    im.add_argument("--map", required=True, metavar="MAPPING.toml", help="topics to sensors")
+    im.add_argument("-o", "--out", required=True, help="the Parquet file to write")
+    im.set_defaults(func=cmd_import)
 
     d = sub.add_parser(
         "demo",

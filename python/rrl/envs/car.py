@@ -98,7 +98,10 @@ class CarEnv(gym.Env[Obs, np.int64]):
             (``policy3b``, the default; ``policy1``, ``policy2``, ``policy3a``,
             ``exploration``; also ``1``, ``2``, ``3A``, ``3B``), TOML text with
             ``[[rules]]``, a path to such a file, or an :class:`rrl.Teacher`.
-        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (needs matplotlib).
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (needs matplotlib): the
+            live view of :mod:`rrl.live` (the car, its sonar cones and echoes, the
+            bumpers lit when pressed, the trail, and the learning curve of the rewards
+            so far), drawn each step and shown in a window when there is one.
         render_size: ``(width, height)`` of rendered frames in pixels.
         **config: the car, sensor and coding keywords of :func:`rrl.car_config_names`
             (``speed`` m/s, ``steering_deg``, ``sonar_cone_deg``, ``sonar_noise`` m,
@@ -143,6 +146,7 @@ class CarEnv(gym.Env[Obs, np.int64]):
         self.observation_space = observation_space(self.world, obs_mode)
         self._world_seeded = False
         self._window: Window | None = None
+        self._live: Any = None  # rrl.live.LiveView of render_mode="human", made on first use
         # How to rebuild this env (gym.make replaces it with the registered spec).
         kwargs = {
             "arena": arena,
@@ -189,6 +193,12 @@ class CarEnv(gym.Env[Obs, np.int64]):
             self.world.reset()
         self._world_seeded = True
         if self.render_mode == "human":
+            reading = self.world.reading
+            view = self._live_view()
+            view.reset_trail()
+            view.show_pose(
+                *self.world.pose, reading.sonar, reading.bumper_front, reading.bumper_rear
+            )
             self.render()
         return self._observe(), self._info(None)
 
@@ -198,6 +208,7 @@ class CarEnv(gym.Env[Obs, np.int64]):
         outcome = self.world.step(action)
         reward = self.teacher.reinforcement(int(action), outcome.reading)
         if self.render_mode == "human":
+            self._record(int(action), outcome, float(reward))
             self.render()
         return self._observe(), reward, False, False, self._info(outcome)
 
@@ -211,13 +222,43 @@ class CarEnv(gym.Env[Obs, np.int64]):
             )
             return None
         width, height = self.render_size
-        frame = render(self.world, width, height)
         if self.render_mode == "rgb_array":
-            return frame
+            return render(self.world, width, height)
+        frame = self._live_view().frame()
         if self._window is None:
             self._window = Window(f"rrl: {self.world.arena.name}")
         self._window.show(frame, self.metadata["render_fps"])
         return None
+
+    def _live_view(self) -> Any:
+        if self._live is None:
+            from ..live import LiveView
+
+            self._live = LiveView(
+                self.world.arena, self.world.config, title=f"rrl: {self.world.arena.name}"
+            )
+        return self._live
+
+    def _record(self, action: int, outcome: StepOutcome, reward: float) -> None:
+        from ..live import StepRecord
+
+        view = self._live_view()
+        x, y, heading = outcome.pose
+        reading = outcome.reading
+        view.update(
+            StepRecord(
+                step=view.n_steps,
+                x=x,
+                y=y,
+                heading=heading,
+                sonar=tuple(reading.sonar),
+                bumper_front=reading.bumper_front,
+                bumper_rear=reading.bumper_rear,
+                hit=reading.hit,
+                reward=reward,
+                action=action,
+            )
+        )
 
     def close(self) -> None:
         """Close the window, if one is open."""

@@ -1,0 +1,403 @@
+"""The live view's drawing: one figure, updated step by step, drawn on the Agg canvas.
+
+:class:`LiveView` keeps a matplotlib :class:`~matplotlib.figure.Figure` that is never a
+pyplot figure: it draws frames (:meth:`LiveView.frame`, an RGB array) and knows
+nothing of windows. Showing them is a display's job (:mod:`rrl.live.display`), so the
+view runs headless and its frames can be checked or saved as they are.
+
+Left, the arena: the car (0.45 x 0.25 m, as configured) at its pose with a nose
+mark, its bumpers (grey, red while pressed), each sonar's cone drawn out to the range
+it reads (translucent), an echo arc where it hears one (a reading below ``d_max``),
+and the trail of the last ``trail`` positions with hits marked. Right, the learning
+curve as it fills in: mean R and hits per ``block`` steps, one point per finished block.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Polygon, Wedge
+
+from .._rrl import ACTION_NAMES, SONAR_NAMES
+
+__all__ = ["LiveView", "StepRecord", "car_outline"]
+
+_CAR_COLOUR = "#d62728"
+_BUMPER_IDLE = "0.45"
+_BUMPER_LIT = "#ff1f1f"
+_SONAR_COLOURS = ("#4e79a7", "#f28e2b", "#59a14f", "#b07aa1", "#76b7b2")
+_TRAIL_COLOUR = "#1f2a44"
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """What the view needs of one control step: the move and what followed it."""
+
+    step: int
+    x: float
+    y: float
+    heading: float
+    sonar: tuple[float, ...]
+    """The five ranges (m), ``rrl.SONAR_NAMES`` order."""
+    bumper_front: bool
+    bumper_rear: bool
+    hit: bool
+    reward: float
+    action: int
+
+    @classmethod
+    def from_row(cls, row: Mapping[str, Any]) -> StepRecord:
+        """A record of one row of a run's metrics (``metrics.parquet``'s columns)."""
+        return cls(
+            step=int(row["step"]),
+            x=float(row["x"]),
+            y=float(row["y"]),
+            heading=float(row["heading"]),
+            sonar=tuple(float(row[f"sonar_{s}"]) for s in SONAR_NAMES),
+            bumper_front=bool(row["bumper_front"]),
+            bumper_rear=bool(row["bumper_rear"]),
+            hit=bool(row["hit"]),
+            reward=float(row["reward"]),
+            action=int(row["action"]),
+        )
+
+
+def _to_world(points: npt.ArrayLike, x: float, y: float, heading: float) -> npt.NDArray[np.float64]:
+    c, s = math.cos(heading), math.sin(heading)
+    p = np.asarray(points, dtype=np.float64)
+    out: npt.NDArray[np.float64] = p @ np.array([[c, s], [-s, c]]) + (x, y)
+    return out
+
+
+def car_outline(length: float, width: float) -> npt.NDArray[np.float64]:
+    """The car's corners in its own frame: front-left, front-right, rear-right, rear-left."""
+    hl, hw = length / 2.0, width / 2.0
+    return np.array([[hl, hw], [hl, -hw], [-hl, -hw], [-hl, hw]], dtype=np.float64)
+
+
+class LiveView:
+    """A figure of the car in its arena and of the learning curve, updated per step.
+
+    Args:
+        arena: the :class:`rrl.Arena` (drawn once).
+        car: the car's configuration (``rrl.World(...).config``): ``length``, ``width``
+            and ``sonars`` (mount point, yaw, cone, ``d_max``) come from it.
+        title: what the arena panel is titled with (the experiment's name).
+        steps: the run's length, when known (the curve's x range; the title's "of N").
+        block: steps per point of the learning curve.
+        trail: how many past positions the trail keeps.
+        size: the figure's size in inches; ``dpi``: its resolution.
+    """
+
+    def __init__(
+        self,
+        arena: Any,
+        car: Mapping[str, Any],
+        *,
+        title: str = "rrl",
+        steps: int | None = None,
+        block: int = 100,
+        trail: int = 300,
+        size: tuple[float, float] = (11.0, 4.8),
+        dpi: int = 100,
+    ) -> None:
+        from ..plots import draw_arena
+
+        if block < 1 or trail < 1:
+            raise ValueError("block and trail must be at least 1")
+        self.title = title
+        self.steps = steps
+        self.block = block
+        self.trail_length = trail
+        self.car = car
+        self.sonars: Sequence[Mapping[str, Any]] = car["sonars"]
+        self.fig = Figure(figsize=size, dpi=dpi, layout="constrained")
+        # FigureCanvasAgg's blitting methods are untyped in matplotlib's stubs.
+        self.canvas: Any = FigureCanvasAgg(self.fig)
+        grid = self.fig.add_gridspec(1, 2, width_ratios=(1.45, 1.0))
+        self.ax_arena = self.fig.add_subplot(grid[0, 0])
+        self.ax_curve = self.fig.add_subplot(grid[0, 1])
+        self.ax_hits = self.ax_curve.twinx()
+        draw_arena(self.ax_arena, arena)
+        self.ax_arena.set_xlabel("x (m)")
+        self.ax_arena.set_ylabel("y (m)")
+
+        outline = car_outline(float(car["length"]), float(car["width"]))
+        self._outline = outline
+        self.car_patch = Polygon(outline, closed=True, fc=_CAR_COLOUR, ec="0.1", lw=1, zorder=6)
+        nose = np.array(
+            [[outline[0, 0], 0.0], [outline[0, 0] - 0.12, 0.07], [outline[0, 0] - 0.12, -0.07]]
+        )
+        self._nose = nose
+        self.nose_patch = Polygon(nose, closed=True, fc="white", ec="none", zorder=7)
+        self.ax_arena.add_patch(self.car_patch)
+        self.ax_arena.add_patch(self.nose_patch)
+        # Bumpers: the front and rear edges, drawn thick.
+        self._bumper_local = {"front": outline[[0, 1]], "rear": outline[[2, 3]]}
+        self.bumpers: dict[str, Line2D] = {}
+        for which, pts in self._bumper_local.items():
+            (line,) = self.ax_arena.plot(
+                pts[:, 0], pts[:, 1], color=_BUMPER_IDLE, lw=4, solid_capstyle="butt", zorder=8
+            )
+            line.set_label(f"bumper {which}")
+            self.bumpers[which] = line
+        self.cones: list[Wedge] = []
+        self.echoes: list[Wedge] = []
+        for i, (name, sc) in enumerate(zip(SONAR_NAMES, self.sonars, strict=True)):
+            colour = _SONAR_COLOURS[i % len(_SONAR_COLOURS)]
+            dashed = sc.get("layer") == "tall"
+            cone = Wedge(
+                (0.0, 0.0),
+                float(sc["d_max"]),
+                0.0,
+                1.0,
+                fc=colour,
+                ec=colour,
+                alpha=0.18,
+                lw=0.8,
+                ls="--" if dashed else "-",
+                zorder=4,
+                label=f"sonar {name}",
+            )
+            echo = Wedge(
+                (0.0, 0.0),
+                1.0,
+                0.0,
+                1.0,
+                width=0.05,
+                fc=colour,
+                ec="none",
+                alpha=0.95,
+                zorder=5,
+                visible=False,
+            )
+            self.ax_arena.add_patch(cone)
+            self.ax_arena.add_patch(echo)
+            self.cones.append(cone)
+            self.echoes.append(echo)
+        (self.trail,) = self.ax_arena.plot([], [], color=_TRAIL_COLOUR, lw=1.0, alpha=0.6, zorder=3)
+        (self.hit_marks,) = self.ax_arena.plot(
+            [], [], ls="", marker="x", color=_CAR_COLOUR, mew=1.5, ms=5, zorder=3
+        )
+        self.status = self.ax_arena.text(
+            0.01,
+            0.99,
+            "",
+            transform=self.ax_arena.transAxes,
+            va="top",
+            ha="left",
+            fontsize=8,
+            family="monospace",
+            zorder=9,
+            bbox={"boxstyle": "round", "fc": "white", "ec": "0.7", "alpha": 0.85},
+        )
+        self.ax_arena.legend(
+            handles=[*self.cones, *self.bumpers.values()][: len(self.cones)],
+            loc="lower right",
+            fontsize=6,
+            framealpha=0.7,
+        )
+
+        (self.reward_line,) = self.ax_curve.plot(
+            [], [], color=_TRAIL_COLOUR, marker=".", lw=1.4, label=f"mean R per {block} steps"
+        )
+        (self.hits_line,) = self.ax_hits.plot(
+            [], [], color=_CAR_COLOUR, marker=".", lw=1.0, label=f"hits per {block} steps"
+        )
+        self.ax_curve.set_title(f"learning curve: mean R and hits per {block} steps")
+        self.ax_curve.set_xlabel("step")
+        self.ax_curve.set_ylabel("mean R")
+        self.ax_hits.set_ylabel("hits", color=_CAR_COLOUR)
+        self.ax_curve.set_ylim(-1.05, 1.05)
+        self.ax_hits.set_ylim(0, 10)
+        self.ax_curve.set_xlim(0, steps if steps else 10 * block)
+        self.ax_curve.axhline(0.0, color="0.8", lw=0.6)
+        self.ax_curve.legend(
+            handles=[self.reward_line, self.hits_line], loc="lower right", fontsize=7
+        )
+        self.xs: list[float] = []
+        self.ys: list[float] = []
+        self.hit_xy: list[tuple[float, float]] = []
+        self.curve_steps: list[int] = []
+        self.curve_reward: list[float] = []
+        self.curve_hits: list[int] = []
+        self._block_reward = 0.0
+        self._block_hits = 0
+        self._block_n = 0
+        self.n_steps = 0
+        self.last: StepRecord | None = None
+        self.ax_arena.set_title(" ")  # room for the step line, drawn per frame
+        self.title_text = self.ax_arena.text(
+            0.5,
+            1.01,
+            "",
+            transform=self.ax_arena.transAxes,
+            ha="center",
+            va="bottom",
+            fontsize=12,
+        )
+        self._dynamic: list[Any] = [
+            *self.cones,
+            *self.echoes,
+            self.trail,
+            self.hit_marks,
+            self.car_patch,
+            self.nose_patch,
+            *self.bumpers.values(),
+            self.status,
+            self.title_text,
+            self.reward_line,
+            self.hits_line,
+        ]
+        for artist in self._dynamic:
+            artist.set_animated(True)
+        self._background: Any = None
+        self._set_title()
+
+    # -- state -----------------------------------------------------------------
+
+    def reset_trail(self) -> None:
+        """Forget the trail (a new episode); the learning curve goes on."""
+        self.xs.clear()
+        self.ys.clear()
+        self.hit_xy.clear()
+
+    def update(self, rec: StepRecord) -> None:
+        """Take one step's record: the car, sensors and curve follow (drawn on the
+        next :meth:`frame` / :meth:`draw`)."""
+        self.last = rec
+        self.n_steps += 1
+        self.xs.append(rec.x)
+        self.ys.append(rec.y)
+        if rec.hit:
+            self.hit_xy.append((rec.x, rec.y))
+        if len(self.xs) > self.trail_length:
+            del self.xs[: len(self.xs) - self.trail_length]
+            del self.ys[: len(self.ys) - self.trail_length]
+        self._block_reward += rec.reward
+        self._block_hits += int(rec.hit)
+        self._block_n += 1
+        if self._block_n == self.block:
+            self.curve_steps.append(self.n_steps)
+            self.curve_reward.append(self._block_reward / self.block)
+            self.curve_hits.append(self._block_hits)
+            self._block_reward, self._block_hits, self._block_n = 0.0, 0, 0
+        self._apply(rec)
+
+    def show_pose(
+        self,
+        x: float,
+        y: float,
+        heading: float,
+        sonar: Sequence[float],
+        bumper_front: bool = False,
+        bumper_rear: bool = False,
+    ) -> None:
+        """Place the car without counting a step (the start pose after a reset)."""
+        self._place(x, y, heading, sonar, bumper_front, bumper_rear)
+
+    # -- drawing ---------------------------------------------------------------
+
+    def _place(
+        self,
+        x: float,
+        y: float,
+        heading: float,
+        sonar: Sequence[float],
+        bumper_front: bool,
+        bumper_rear: bool,
+    ) -> None:
+        self.car_patch.set_xy(_to_world(self._outline, x, y, heading))
+        self.nose_patch.set_xy(_to_world(self._nose, x, y, heading))
+        for which, pressed in (("front", bumper_front), ("rear", bumper_rear)):
+            pts = _to_world(self._bumper_local[which], x, y, heading)
+            line = self.bumpers[which]
+            line.set_data(pts[:, 0], pts[:, 1])
+            line.set_color(_BUMPER_LIT if pressed else _BUMPER_IDLE)
+            line.set_linewidth(6 if pressed else 4)
+        for sc, cone, echo, reading in zip(
+            self.sonars, self.cones, self.echoes, sonar, strict=True
+        ):
+            mount = _to_world([[float(sc["mount_x"]), float(sc["mount_y"])]], x, y, heading)[0]
+            centre = math.degrees(heading) + float(sc["mount_deg"])
+            half = float(sc["cone_deg"]) / 2.0
+            cone.set_center((float(mount[0]), float(mount[1])))
+            cone.set_radius(float(reading))
+            cone.set_theta1(centre - half)
+            cone.set_theta2(centre + half)
+            heard = reading < float(sc["d_max"]) - 1e-6
+            echo.set_visible(heard)
+            echo.set_center((float(mount[0]), float(mount[1])))
+            echo.set_radius(float(reading))
+            echo.set_theta1(centre - half)
+            echo.set_theta2(centre + half)
+
+    def _apply(self, rec: StepRecord) -> None:
+        self._place(rec.x, rec.y, rec.heading, rec.sonar, rec.bumper_front, rec.bumper_rear)
+        self.trail.set_data(self.xs, self.ys)
+        if self.hit_xy:
+            hx, hy = zip(*self.hit_xy[-self.trail_length :], strict=True)
+            self.hit_marks.set_data(hx, hy)
+        else:
+            self.hit_marks.set_data([], [])
+        self.reward_line.set_data(self.curve_steps, self.curve_reward)
+        self.hits_line.set_data(self.curve_steps, self.curve_hits)
+        top = max(10, math.ceil(1.15 * max(self.curve_hits, default=0)))
+        if self.ax_hits.get_ylim()[1] != top:
+            self.ax_hits.set_ylim(0, top)
+            self._background = None  # the axes changed: redraw what does not move
+        if self.steps is None and self.n_steps > self.ax_curve.get_xlim()[1]:
+            self.ax_curve.set_xlim(0, 2 * self.n_steps)
+            self._background = None
+        sonar = " ".join(f"{n[:2]} {r:4.2f}" for n, r in zip(SONAR_NAMES, rec.sonar, strict=True))
+        bump = "+".join(w for w, p in (("front", rec.bumper_front), ("rear", rec.bumper_rear)) if p)
+        self.status.set_text(
+            f"action {ACTION_NAMES[rec.action]}  R {rec.reward:+.2f}  "
+            f"bumper {bump or '-'}\nsonar {sonar}"
+        )
+        self._set_title()
+
+    def _set_title(self) -> None:
+        of = f" of {self.steps}" if self.steps else ""
+        self.title_text.set_text(f"{self.title}: step {self.n_steps}{of}")
+
+    def draw(self) -> Figure:
+        """Draw the figure on its canvas; returns it. What does not move (the arena,
+        axes, legends) is drawn once and kept (blitting); each frame restores it and
+        draws the car, the sonars, the trail, the texts and the curve over it."""
+        if self._background is None:
+            self.canvas.draw()  # animated artists are left out of a full draw
+            # The layout is fixed after the first draw: a frame must not move the axes.
+            self.fig.set_layout_engine("none")
+            self._background = self.canvas.copy_from_bbox(self.fig.bbox)
+        else:
+            self.canvas.restore_region(self._background)
+        for artist in self._dynamic:
+            if artist.get_visible():
+                self.fig.draw_artist(artist)
+        return self.fig
+
+    @property
+    def artists(self) -> list[Any]:
+        """The artists redrawn every frame (the rest is the fixed background)."""
+        return list(self._dynamic)
+
+    def frame(self) -> npt.NDArray[np.uint8]:
+        """The current frame: (height, width, 3) uint8 RGB."""
+        self.draw()
+        rgba = np.asarray(self.canvas.buffer_rgba())
+        return np.ascontiguousarray(rgba[..., :3])
+
+    def save(self, path: Any) -> None:
+        """Write the current frame as an image (PNG by the file's suffix)."""
+        from matplotlib.image import imsave
+
+        imsave(path, self.frame())
