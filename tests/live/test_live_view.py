@@ -190,3 +190,25 @@ def test_human_render_mode_draws_the_live_view() -> None:
     np.testing.assert_allclose(corners.mean(axis=0), np.asarray(info["pose"])[:2], atol=1e-5)
     assert view.title_text.get_text() == "rrl: lab: step 120"
     env.close()
+
+
+def test_the_block_under_way_is_drawn_open(run_250: rrl.Run) -> None:
+    view = _view(run_250)
+    for rec in live.records(run_250.metrics.head(130)):
+        view.update(rec)
+    xs, ys = view.reward_partial.get_data()
+    assert list(xs) == [100, 130]
+    assert ys[1] == pytest.approx(run_250.metrics.reward[100:130].mean())
+    assert len(view.reward_line.get_data()[0]) == 1
+
+
+def test_window_display_on_a_headless_backend(run_250: rrl.Run) -> None:
+    import matplotlib.pyplot as plt
+
+    before = len(plt.get_fignums())
+    window = live.WindowDisplay("test")
+    view = _view(run_250)
+    assert live.play(view, live.records(run_250.metrics.head(3)), window, speed=1000.0) == 3
+    assert len(plt.get_fignums()) == before + 1 and window.is_open
+    window.close()
+    assert len(plt.get_fignums()) == before and not window.is_open

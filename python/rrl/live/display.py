@@ -92,7 +92,8 @@ class WindowDisplay:
     def wait(self, seconds: float) -> None:
         if self._closed:
             return
-        self._plt.pause(max(seconds, 1e-3))
+        # The canvas' own event loop, not plt.pause: that raises the window every call.
+        self._fig.canvas.start_event_loop(max(seconds, 1e-3))
 
     def close(self) -> None:
         if not self._closed:

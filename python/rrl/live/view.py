@@ -9,7 +9,9 @@ Left, the arena: the car (0.45 x 0.25 m, as configured) at its pose with a nose
 mark, its bumpers (grey, red while pressed), each sonar's cone drawn out to the range
 it reads (translucent), an echo arc where it hears one (a reading below ``d_max``),
 and the trail of the last ``trail`` positions with hits marked. Right, the learning
-curve as it fills in: mean R and hits per ``block`` steps, one point per finished block.
+curve as it fills in: mean R and hits per ``block`` steps, one point per finished block,
+and an open marker for the block under way (its hits scaled to a whole block). A cone
+that hears nothing (reads ``d_max``) is fainter; the ``up`` sonar's (tall layer) is dashed.
 """
 
 from __future__ import annotations
@@ -30,9 +32,11 @@ from .._rrl import ACTION_NAMES, SONAR_NAMES
 
 __all__ = ["LiveView", "StepRecord", "car_outline"]
 
-_CAR_COLOUR = "#d62728"
-_BUMPER_IDLE = "0.45"
+_CAR_COLOUR = "#2b4c7e"
+_HIT_COLOUR = "#d62728"
+_BUMPER_IDLE = "0.7"
 _BUMPER_LIT = "#ff1f1f"
+_CONE_ALPHA = {True: 0.24, False: 0.07}  # heard an echo / read d_max (no echo)
 _SONAR_COLOURS = ("#4e79a7", "#f28e2b", "#59a14f", "#b07aa1", "#76b7b2")
 _TRAIL_COLOUR = "#1f2a44"
 
@@ -185,7 +189,7 @@ class LiveView:
             self.echoes.append(echo)
         (self.trail,) = self.ax_arena.plot([], [], color=_TRAIL_COLOUR, lw=1.0, alpha=0.6, zorder=3)
         (self.hit_marks,) = self.ax_arena.plot(
-            [], [], ls="", marker="x", color=_CAR_COLOUR, mew=1.5, ms=5, zorder=3
+            [], [], ls="", marker="x", color=_HIT_COLOUR, mew=1.5, ms=5, zorder=3
         )
         self.status = self.ax_arena.text(
             0.01,
@@ -210,12 +214,19 @@ class LiveView:
             [], [], color=_TRAIL_COLOUR, marker=".", lw=1.4, label=f"mean R per {block} steps"
         )
         (self.hits_line,) = self.ax_hits.plot(
-            [], [], color=_CAR_COLOUR, marker=".", lw=1.0, label=f"hits per {block} steps"
+            [], [], color=_HIT_COLOUR, marker=".", lw=1.0, label=f"hits per {block} steps"
+        )
+        # The block under way, as far as it has come: open markers, joined to the curve.
+        (self.reward_partial,) = self.ax_curve.plot(
+            [], [], color=_TRAIL_COLOUR, marker="o", mfc="none", ls=":", lw=1.0
+        )
+        (self.hits_partial,) = self.ax_hits.plot(
+            [], [], color=_HIT_COLOUR, marker="o", mfc="none", ls=":", lw=0.8
         )
         self.ax_curve.set_title(f"learning curve: mean R and hits per {block} steps")
         self.ax_curve.set_xlabel("step")
         self.ax_curve.set_ylabel("mean R")
-        self.ax_hits.set_ylabel("hits", color=_CAR_COLOUR)
+        self.ax_hits.set_ylabel("hits", color=_HIT_COLOUR)
         self.ax_curve.set_ylim(-1.05, 1.05)
         self.ax_hits.set_ylim(0, 10)
         self.ax_curve.set_xlim(0, steps if steps else 10 * block)
@@ -256,6 +267,8 @@ class LiveView:
             self.title_text,
             self.reward_line,
             self.hits_line,
+            self.reward_partial,
+            self.hits_partial,
         ]
         for artist in self._dynamic:
             artist.set_animated(True)
@@ -334,6 +347,7 @@ class LiveView:
             cone.set_theta1(centre - half)
             cone.set_theta2(centre + half)
             heard = reading < float(sc["d_max"]) - 1e-6
+            cone.set_alpha(_CONE_ALPHA[heard])
             echo.set_visible(heard)
             echo.set_center((float(mount[0]), float(mount[1])))
             echo.set_radius(float(reading))
@@ -350,6 +364,15 @@ class LiveView:
             self.hit_marks.set_data([], [])
         self.reward_line.set_data(self.curve_steps, self.curve_reward)
         self.hits_line.set_data(self.curve_steps, self.curve_hits)
+        if self._block_n:
+            mean = self._block_reward / self._block_n
+            hits = self._block_hits * self.block / self._block_n  # per `block` steps
+            xs = [*self.curve_steps[-1:], self.n_steps]
+            self.reward_partial.set_data(xs, [*self.curve_reward[-1:], mean])
+            self.hits_partial.set_data(xs, [*self.curve_hits[-1:], hits])
+        else:
+            self.reward_partial.set_data([], [])
+            self.hits_partial.set_data([], [])
         top = max(10, math.ceil(1.15 * max(self.curve_hits, default=0)))
         if self.ax_hits.get_ylim()[1] != top:
             self.ax_hits.set_ylim(0, top)
