@@ -61,8 +61,11 @@ def _check(run: rrl.Run, msgs: dict[str, list[tuple[int, Any]]]) -> None:
     period_ns = round(car["step_duration"] * 1e9)
     assert period_ns == 500_000_000  # read from the run's config, not assumed
     assert Counter({t: len(v) for t, v in msgs.items()}) == Counter(
-        {t: (1 if t == "/tf_static" else STEPS) for t in TOPICS}
+        {t: (1 if t in ("/tf_static", "/arena") else STEPS) for t in TOPICS}
     )
+    ((t0, arena),) = msgs["/arena"]
+    assert t0 == 0 and len(arena.markers) == len(run.world().arena.obstacles())
+    assert {mk.header.frame_id for mk in arena.markers} == {"odom"}
     ((t0, static),) = msgs["/tf_static"]
     assert t0 == 0
     frames = {tf.child_frame_id: tf for tf in static.transforms}
@@ -107,6 +110,12 @@ def _check(run: rrl.Run, msgs: dict[str, list[tuple[int, Any]]]) -> None:
                 np.float32(sc["d_max"]),
             )
             assert rng.range == m[f"sonar_{s}"][k]
+        t, cones = msgs["/sonar/cones"][k]
+        assert t == after and [mk.id for mk in cones.markers] == list(range(5))
+        for s, mk in zip(SONARS, cones.markers, strict=True):
+            assert mk.header.frame_id == f"sonar_{s}" and mk.ns == "sonar" and mk.type == 11
+            rim = max(math.hypot(p.x, p.y) for p in mk.points)
+            assert rim == pytest.approx(float(m[f"sonar_{s}"][k]), rel=1e-6)
         for b in ("front", "rear"):
             t, pressed = msgs[f"/bumper/{b}"][k]
             assert t == after and pressed.data == bool(m[f"bumper_{b}"][k])
@@ -142,7 +151,8 @@ def test_foxglove_layout_names_exported_topics() -> None:
     assert {p.split("!")[0] for p in panels} >= {"3D", "Plot"}
     three_d = next(v for k, v in panels.items() if k.startswith("3D!"))
     assert three_d["followTf"] == "base_link"
-    assert {f"/sonar/{s}" for s in SONARS} <= set(three_d["topics"])
+    assert {f"/sonar/{s}" for s in SONARS} | {"/sonar/cones", "/arena"} <= set(three_d["topics"])
+    assert set(three_d["topics"]) <= set(TOPICS)
     paths = [p["value"] for v in panels.values() for p in v.get("paths", [])]
     assert "/rrl/reward.data" in paths and "/rrl/r_internal.data" in paths
     assert all(p.split(".")[0] in TOPICS for p in paths)

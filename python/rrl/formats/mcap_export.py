@@ -26,7 +26,17 @@ topic               type                          stamp       content
 /rrl/action_name    std_msgs/msg/String           t_k         ``LF`` .. ``RR``
 /rrl/r_internal     std_msgs/msg/Float32          t_k         R' (eq. 12)
 /rrl/prediction     std_msgs/msg/Float32          t_k         the predictor's output
+/sonar/cones        visualization_msgs/msg/       t_{k+1}     each cone out to its
+                    MarkerArray                               reading (``sonar_<s>``)
+/arena              visualization_msgs/msg/       start       the obstacles (``odom``)
+                    MarkerArray
 ==================  ============================  ==========  ======================
+
+The markers are for viewers that draw markers but not ``Range`` (Foxglove's 3D panel):
+``/sonar/cones`` holds one triangle fan per sonar (namespace ``sonar``, id its index in
+``rrl.SONAR_NAMES``), brighter when it hears an echo; ``/arena`` one marker per obstacle
+(walls as lines, boxes as cubes, legs as cylinders; namespace the obstacle's layer),
+nominal heights as below.
 
 ``/cmd_vel`` is the action as a velocity command: ``linear.x`` the car's ``speed``
 (negative in reverse), ``angular.z`` its nominal yaw rate ``speed * tan(steering) /
@@ -47,6 +57,7 @@ configuration, looking along its x axis. The simulator is planar; the frames' he
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from collections.abc import Iterator, Mapping, Sequence
@@ -93,6 +104,8 @@ TOPICS: dict[str, str] = {
     "/rrl/action_name": "std_msgs/msg/String",
     "/rrl/r_internal": "std_msgs/msg/Float32",
     "/rrl/prediction": "std_msgs/msg/Float32",
+    "/sonar/cones": "visualization_msgs/msg/MarkerArray",
+    "/arena": "visualization_msgs/msg/MarkerArray",
 }
 """Every topic an export writes, with its ROS 2 message type."""
 
@@ -125,16 +138,173 @@ def _quaternion(yaw: float) -> tuple[float, float, float, float]:
     return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
 
 
+_SONAR_RGB = (
+    (0.31, 0.47, 0.65),
+    (0.95, 0.56, 0.17),
+    (0.35, 0.63, 0.31),
+    (0.69, 0.48, 0.63),
+    (0.46, 0.72, 0.70),
+)
+_LAYER_Z = {"both": (0.0, 0.40), "floor": (0.0, 0.15), "tall": (0.25, 0.40)}
+"""Nominal (bottom, top) heights (m) of the arena's obstacles by layer, for the markers."""
+_FAN_SEGMENTS = 8
+
+
+class _Markers:
+    """Builds visualization_msgs/msg/Marker messages with every field filled."""
+
+    def __init__(self, ts: Any) -> None:
+        t = ts.types
+        self.t = t
+        self.Marker = t["visualization_msgs/msg/Marker"]
+
+    def point(self, x: float, y: float, z: float = 0.0) -> Any:
+        return self.t["geometry_msgs/msg/Point"](x=x, y=y, z=z)
+
+    def marker(
+        self,
+        header: Any,
+        ns: str,
+        ident: int,
+        kind: int,
+        *,
+        xyz: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        yaw: float = 0.0,
+        scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
+        rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0),
+        points: Sequence[Any] = (),
+        frame_locked: bool = False,
+    ) -> Any:
+        t = self.t
+        qx, qy, qz, qw = _quaternion(yaw)
+        return self.Marker(
+            header=header,
+            ns=ns,
+            id=ident,
+            type=kind,
+            action=self.Marker.ADD,
+            pose=t["geometry_msgs/msg/Pose"](
+                position=self.point(*xyz),
+                orientation=t["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw),
+            ),
+            scale=t["geometry_msgs/msg/Vector3"](x=scale[0], y=scale[1], z=scale[2]),
+            color=t["std_msgs/msg/ColorRGBA"](r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3]),
+            lifetime=t["builtin_interfaces/msg/Duration"](sec=0, nanosec=0),
+            frame_locked=frame_locked,
+            points=list(points),
+            colors=[],
+            texture_resource="",
+            texture=t["sensor_msgs/msg/CompressedImage"](
+                header=header, format="", data=np.zeros(0, dtype=np.uint8)
+            ),
+            uv_coordinates=[],
+            text="",
+            mesh_resource="",
+            mesh_file=t["visualization_msgs/msg/MeshFile"](
+                filename="", data=np.zeros(0, dtype=np.uint8)
+            ),
+            mesh_use_embedded_materials=False,
+        )
+
+    def fan(self, header: Any, ident: int, reading: float, cone_deg: float, heard: bool) -> Any:
+        """A sonar's cone, out to ``reading``, in its own frame (looking along x)."""
+        half = math.radians(cone_deg) / 2.0
+        angles = [-half + 2 * half * i / _FAN_SEGMENTS for i in range(_FAN_SEGMENTS + 1)]
+        rim = [self.point(reading * math.cos(a), reading * math.sin(a)) for a in angles]
+        points = []
+        for a, b in itertools.pairwise(rim):
+            points += [self.point(0.0, 0.0), a, b]
+        r, g, b_ = _SONAR_RGB[ident % len(_SONAR_RGB)]
+        return self.marker(
+            header,
+            "sonar",
+            ident,
+            self.Marker.TRIANGLE_LIST,
+            rgba=(r, g, b_, 0.45 if heard else 0.12),
+            points=points,
+            frame_locked=True,
+        )
+
+    def arena(self, header: Any, obstacles: Sequence[Mapping[str, Any]]) -> list[Any]:
+        """One marker per obstacle, in the arena's frame."""
+        out = []
+        for i, o in enumerate(obstacles):
+            layer = str(o.get("layer", "both"))
+            z0, z1 = _LAYER_Z.get(layer, _LAYER_Z["both"])
+            grey = {"both": 0.35, "floor": 0.55, "tall": 0.8}.get(layer, 0.35)
+            rgba = (grey, grey, grey, 0.9)
+            kind = o.get("kind", o.get("shape"))
+            mid = (z0 + z1) / 2.0
+            if kind == "segment":
+                (ax, ay), (bx, by) = o["a"], o["b"]
+                pts = [self.point(ax, ay, mid), self.point(bx, by, mid)]
+                out.append(
+                    self.marker(
+                        header,
+                        layer,
+                        i,
+                        self.Marker.LINE_LIST,
+                        scale=(0.04, 0.0, 0.0),
+                        rgba=rgba,
+                        points=pts,
+                    )
+                )
+            elif kind == "box":
+                (cx, cy), (hx, hy) = o["center"], o["half_extents"]
+                out.append(
+                    self.marker(
+                        header,
+                        layer,
+                        i,
+                        self.Marker.CUBE,
+                        xyz=(cx, cy, mid),
+                        yaw=float(o.get("rotation", 0.0)),
+                        scale=(2 * hx, 2 * hy, z1 - z0),
+                        rgba=rgba,
+                    )
+                )
+            elif kind == "circle":
+                (cx, cy), d = o["center"], 2 * max(float(o["radius"]), 0.01)
+                out.append(
+                    self.marker(
+                        header,
+                        layer,
+                        i,
+                        self.Marker.CYLINDER,
+                        xyz=(cx, cy, mid),
+                        scale=(d, d, z1 - z0),
+                        rgba=rgba,
+                    )
+                )
+            elif kind == "polygon" and "points" in o:
+                ring = [self.point(float(x), float(y), mid) for x, y in o["points"]]
+                out.append(
+                    self.marker(
+                        header,
+                        layer,
+                        i,
+                        self.Marker.LINE_STRIP,
+                        scale=(0.03, 0.0, 0.0),
+                        rgba=rgba,
+                        points=[*ring, ring[0]],
+                    )
+                )
+        return out
+
+
 def messages(
     metrics: pd.DataFrame,
     car: Mapping[str, Any],
     *,
+    arena: Any = None,
     start_ns: int = 0,
     typestore: Any = None,
 ) -> Iterator[Stamped]:
     """The messages of a run's ``metrics`` (``metrics.parquet``'s columns) for a car of
     configuration ``car`` (``rrl.World(...).config``: ``step_duration``, ``sonars``),
-    in time order. ``typestore``: a rosbags typestore (default ROS 2 Humble's)."""
+    in time order. ``arena``: the :class:`rrl.Arena` (or a list of obstacle dicts) for
+    ``/arena``, left out when None. ``typestore``: a rosbags typestore (default ROS 2
+    Humble's)."""
     typesys = require("rosbags.typesys", "exporting to MCAP")
     ts = typestore or typesys.get_typestore(typesys.Stores.ROS2_HUMBLE)
     t = ts.types
@@ -193,6 +363,13 @@ def messages(
         for name, sc in zip(SONAR_NAMES, sonars, strict=True)
     ]
     yield Stamped("/tf_static", ns0, TFMessage(transforms=statics))
+    markers = _Markers(ts)
+    MarkerArray = t["visualization_msgs/msg/MarkerArray"]
+    if arena is not None:
+        obstacles = arena.obstacles() if callable(getattr(arena, "obstacles", None)) else arena
+        yield Stamped(
+            "/arena", ns0, MarkerArray(markers=markers.arena(header(t0, FRAME_ODOM), obstacles))
+        )
 
     cols = {c: metrics[c].to_numpy() for c in metrics.columns}
     n = len(metrics)
@@ -267,6 +444,14 @@ def messages(
                     range=float(cols[f"sonar_{name}"][k]),
                 ),
             )
+        fans = []
+        for i, (name, sc) in enumerate(zip(SONAR_NAMES, sonars, strict=True)):
+            reading = float(cols[f"sonar_{name}"][k])
+            heard = reading < float(sc["d_max"]) - 1e-6
+            fans.append(
+                markers.fan(header(ta, sonar_frame(name)), i, reading, float(sc["cone_deg"]), heard)
+            )
+        yield Stamped("/sonar/cones", ns_a, MarkerArray(markers=fans))
         for which in ("front", "rear"):
             yield Stamped(f"/bumper/{which}", ns_a, Bool(data=bool(cols[f"bumper_{which}"][k])))
         yield Stamped("/rrl/hit", ns_a, Bool(data=bool(cols["hit"][k])))
@@ -278,12 +463,15 @@ def write_mcap(
     car: Mapping[str, Any],
     path: str | os.PathLike[str],
     *,
+    arena: Any = None,
     start_ns: int = 0,
     metadata: Mapping[str, str] | None = None,
 ) -> Path:
     """Write ``metrics`` of a car of configuration ``car`` as an MCAP file at ``path``
     (see the module's table of topics); returns the path. ``metadata`` goes into the
-    file's ``rrl`` metadata record (the run's name, seed, ...)."""
+    file's ``rrl`` metadata record (the run's name, seed, ...); ``arena`` (an
+    :class:`rrl.Arena`) is drawn in ``/arena`` when given (otherwise that topic has no
+    message)."""
     writer_mod = require("mcap.writer", "exporting to MCAP")
     typesys = require("rosbags.typesys", "exporting to MCAP")
     ts = typesys.get_typestore(typesys.Stores.ROS2_HUMBLE)
@@ -300,7 +488,7 @@ def write_mcap(
                 topic=topic, message_encoding="cdr", schema_id=schema
             )
         sequence = 0
-        for m in messages(metrics, car, start_ns=start_ns, typestore=ts):
+        for m in messages(metrics, car, arena=arena, start_ns=start_ns, typestore=ts):
             data = ts.serialize_cdr(m.message, TOPICS[m.topic])
             writer.add_message(
                 channel_id=channels[m.topic],
@@ -331,15 +519,17 @@ def export_run(
     from ..runs import load
 
     r = load(Path(run))
-    folder = Path(run)
-    folder = folder.resolve()
+    world = r.world()
+    folder = Path(run).resolve()
     path = Path(out) if out is not None else folder.with_name(folder.name + ".mcap")
     meta = {
         "experiment": r.config.name,
         "seed": str(r.config.seed),
         "steps": str(r.config.steps),
         "arena": r.config.arena.name,
-        "control_period_s": repr(float(r.world().config["step_duration"])),
+        "control_period_s": repr(float(world.config["step_duration"])),
         "config_json": r.config.to_json(),
     }
-    return write_mcap(r.metrics, r.world().config, path, start_ns=start_ns, metadata=meta)
+    return write_mcap(
+        r.metrics, world.config, path, arena=world.arena, start_ns=start_ns, metadata=meta
+    )
