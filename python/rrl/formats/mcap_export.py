@@ -1,9 +1,9 @@
 """``rrl export RUN --format mcap``: a run folder as an MCAP file of ROS 2 messages.
 
-The file opens in Foxglove (``foxglove_layout.json`` is a layout for it), in
-``ros2 bag play`` (Jazzy reads bare MCAP files) and in any MCAP reader. Messages are
-CDR-encoded with their ``ros2msg`` schemas embedded, so no ROS install is needed to
-read them either.
+The file is for Foxglove (``foxglove_layout.json`` is a layout for it) and any MCAP
+reader; rosbag2's MCAP storage plugin should play it too (not tried here: no ROS
+install). Messages are CDR-encoded with their ``ros2msg`` schemas embedded (ROS 2
+Humble's definitions, from rosbags), so no ROS install is needed to read them.
 
 Time: the run's step ``k`` starts at ``t_k = start + k * T``, with ``T`` the control
 period (the car's ``step_duration``, s). The action and what the network computed
@@ -32,7 +32,7 @@ topic               type                          stamp       content
                     MarkerArray
 ==================  ============================  ==========  ======================
 
-The markers are for viewers that draw markers but not ``Range`` (Foxglove's 3D panel):
+The markers are for viewers that draw markers but may not draw ``Range`` messages:
 ``/sonar/cones`` holds one triangle fan per sonar (namespace ``sonar``, id its index in
 ``rrl.SONAR_NAMES``), brighter when it hears an echo; ``/arena`` one marker per obstacle
 (walls as lines, boxes as cubes, legs as cylinders; namespace the obstacle's layer),
