@@ -212,3 +212,47 @@ def test_window_display_on_a_headless_backend(run_250: rrl.Run) -> None:
     assert len(plt.get_fignums()) == before + 1 and window.is_open
     window.close()
     assert len(plt.get_fignums()) == before and not window.is_open
+
+
+def test_a_real_window_under_xvfb(tmp_path: Path) -> None:
+    """The window backend on a real (virtual) X display, when Xvfb and Tk are here."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+    import time
+
+    pytest.importorskip("tkinter")
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        pytest.skip("no Xvfb")
+    if Path("/tmp/.X11-unix/X93").exists():
+        pytest.skip("display :93 is taken")
+    server = subprocess.Popen([xvfb, ":93", "-screen", "0", "1280x800x24"])
+    try:
+        for _ in range(100):  # the server is up when its socket is
+            if Path("/tmp/.X11-unix/X93").exists():
+                break
+            time.sleep(0.05)
+        code = (
+            "import rrl\n"
+            "from rrl import live\n"
+            "assert live.display_problem() is None, live.display_problem()\n"
+            "r = rrl.run('collision', seed=1, steps=40)\n"
+            "d = live.auto_display('t')\n"
+            "assert isinstance(d, live.WindowDisplay)\n"
+            "view = live.watch(r, speed=200, display=d, hold=False)\n"
+            "assert d.is_open and view.n_steps == 40\n"
+            "import matplotlib.pyplot as plt\n"
+            "plt.close('all')\n"
+            "assert not d.is_open\n"
+            "print('ok')\n"
+        )
+        env = {**os.environ, "DISPLAY": ":93", "MPLBACKEND": "TkAgg"}
+        out = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120
+        )
+        assert out.stdout.strip() == "ok", out.stderr
+    finally:
+        server.terminate()
+        server.wait(timeout=10)

@@ -96,6 +96,8 @@ def _watch(r: Any, speed: float | None) -> None:
             file=sys.stderr,
         )
         return
+    pace = f"{speed:g} steps/s" if speed else "as fast as it draws"
+    print(f"watching {len(r.metrics)} steps ({pace}); close the window to finish")
     try:
         live.watch(r, speed=speed, display=display)
     finally:
