@@ -157,7 +157,7 @@ def parser() -> argparse.ArgumentParser:
         "the ROS extra: pip install 'rrl[ros]'. Example mapping: "
         "rrl/formats/mapping.example.toml.",
     )
-    im.add_argument("bag", help="a ROS 2 bag folder, an .mcap file or a ROS 1 .bag")
+    im.add_argument("bag", help="a ROS 2 bag folder or an .mcap file")
     im.add_argument("--map", required=True, metavar="MAPPING.toml", help="topics to sensors")
     im.add_argument("-o", "--out", required=True, help="the Parquet file to write")
     im.set_defaults(func=cmd_import)

@@ -1,11 +1,12 @@
 """``rrl import BAG --map mapping.toml -o drive.parquet``: a real robot's recording as
 an rrl drive.
 
-``BAG`` is a ROS 2 bag (a folder with ``metadata.yaml``, sqlite3 or MCAP storage), a
-bare MCAP file, or a ROS 1 ``.bag``; it is read with the pure-Python ``rosbags``
-library (``pip install 'rrl[ros]'``), no ROS install. The mapping, a small TOML file
-(``mapping.example.toml`` beside this module is one to copy), says which topic is
-which of rrl's sensors and where the commands are:
+``BAG`` is a ROS 2 bag (a folder with ``metadata.yaml``, sqlite3 or MCAP storage) or a
+bare MCAP file (both tested), or a ROS 1 ``.bag`` (rosbags reads those too; not tested
+here); it is read with the pure-Python ``rosbags`` library (``pip install 'rrl[ros]'``),
+no ROS install. The mapping, a small TOML file (``mapping.example.toml`` beside this
+module is one to copy), says which topic is which of rrl's sensors and where the
+commands are:
 
 .. code-block:: toml
 
