@@ -151,7 +151,7 @@ def test_foxglove_layout_names_exported_topics() -> None:
     assert {p.split("!")[0] for p in panels} >= {"3D", "Plot"}
     three_d = next(v for k, v in panels.items() if k.startswith("3D!"))
     assert three_d["followTf"] == "base_link"
-    assert {f"/sonar/{s}" for s in SONARS} | {"/sonar/cones", "/arena"} <= set(three_d["topics"])
+    assert {"/sonar/cones", "/arena", "/odom"} <= set(three_d["topics"])
     assert set(three_d["topics"]) <= set(TOPICS)
     paths = [p["value"] for v in panels.values() for p in v.get("paths", [])]
     assert "/rrl/reward.data" in paths and "/rrl/r_internal.data" in paths

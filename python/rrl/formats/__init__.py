@@ -34,5 +34,6 @@ __all__ = [
 ]
 
 FOXGLOVE_LAYOUT = Path(__file__).with_name("foxglove_layout.json")
-"""A Foxglove layout for an exported run: the 3D panel (tf, sonar ranges, the path)
-following ``base_link``, plots of R and R', the bumpers and the action."""
+"""A Foxglove layout for an exported run: the 3D panel (tf, the sonar cone markers, the
+arena, the odometry) following ``base_link``; plots of R, R' and the prediction, and of
+the five ranges; the bumpers, hits and the action as state transitions."""

@@ -32,7 +32,9 @@ topic               type                          stamp       content
                     MarkerArray
 ==================  ============================  ==========  ======================
 
-The markers are for viewers that draw markers but may not draw ``Range`` messages:
+The markers are for viewers that draw markers but not ``Range`` messages (Foxglove's
+3D panel has no ``Range`` renderer: its layout schema, in foxglove-sdk, has settings
+for markers, poses, scans and clouds, none for ranges; RViz draws both):
 ``/sonar/cones`` holds one triangle fan per sonar (namespace ``sonar``, id its index in
 ``rrl.SONAR_NAMES``), brighter when it hears an echo; ``/arena`` one marker per obstacle
 (walls as lines, boxes as cubes, legs as cylinders; namespace the obstacle's layer),
