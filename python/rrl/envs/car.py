@@ -102,7 +102,8 @@ class CarEnv(gym.Env[Obs, np.int64]):
             live view of :mod:`rrl.live` (the car, its sonar cones and echoes, the
             bumpers lit when pressed, the trail, and the learning curve of the rewards
             so far), drawn each step and shown in a window when there is one.
-        render_size: ``(width, height)`` of rendered frames in pixels.
+        render_size: ``(width, height)`` of ``rgb_array`` frames in pixels (the live view
+            of ``human`` has its own size).
         **config: the car, sensor and coding keywords of :func:`rrl.car_config_names`
             (``speed`` m/s, ``steering_deg``, ``sonar_cone_deg``, ``sonar_noise`` m,
             ``sonar_dropout``, ``d_max`` m, ``units_per_sonar``, ``sonars={...}``, ...).
