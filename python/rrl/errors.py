@@ -1,9 +1,12 @@
 """The exceptions rrl raises. Every one is an :class:`RrlError`; where Python has a
-fitting built-in (``ValueError``, ``ArithmeticError``) the class subclasses it too, so
-``except ValueError`` keeps working. The one exception is :class:`SweepInterrupted`, a
+fitting built-in (``ValueError``, ``ArithmeticError``, ``OSError``,
+``FileNotFoundError``) the class subclasses it too, so ``except ValueError`` keeps
+working. The one exception is :class:`SweepInterrupted`, a
 ``KeyboardInterrupt`` (Ctrl-C), which ``except Exception`` must not swallow."""
 
 from __future__ import annotations
+
+import errno
 
 __all__ = [
     "BlockedPose",
@@ -16,6 +19,7 @@ __all__ = [
     "InvalidRun",
     "InvalidState",
     "MissingDependency",
+    "MissingFile",
     "NumericalError",
     "RrlError",
     "RunExists",
@@ -75,7 +79,35 @@ class BlockedPose(RrlError, ValueError):
 
 
 class FileError(RrlError, OSError):
-    """Reading a file (an arena, a teacher's rules) failed; the message names the path."""
+    """Reading or writing a file (an arena, a teacher's rules, a checkpoint, a run
+    folder) failed; the message names the path. A file that does not exist raises the
+    subclass :class:`MissingFile`, also a ``FileNotFoundError``: ``except rrl.FileError``
+    catches both, ``except FileNotFoundError`` the missing file only."""
+
+    def __new__(cls, *args: object) -> FileError:
+        # The Rust bindings raise FileError for every failed read; the message of a
+        # missing file (std::io's NotFound) is recognised here, so that it is a
+        # FileNotFoundError whichever layer raised it.
+        if cls is FileError and len(args) == 1 and _names_a_missing_file(str(args[0])):
+            cls = MissingFile
+        return super().__new__(cls, *args)
+
+
+class MissingFile(FileError, FileNotFoundError):
+    """A file that does not exist (an arena or teacher file, a checkpoint): a
+    :class:`FileError` and a ``FileNotFoundError``; ``errno`` is ``ENOENT``."""
+
+    def __init__(self, *args: object) -> None:
+        super().__init__(*args)
+        self.errno = errno.ENOENT
+
+
+_MISSING_MARKS = ("(os error 2)", "entity not found", "no such file or directory")
+
+
+def _names_a_missing_file(message: str) -> bool:
+    lowered = message.lower()
+    return any(mark in lowered for mark in _MISSING_MARKS)
 
 
 class MissingDependency(RrlError, ImportError):

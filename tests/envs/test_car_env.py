@@ -152,7 +152,21 @@ def test_keywords_reach_the_world() -> None:
         ({"sonars": {"up": {"cone": 3}}}, rrl.InvalidConfig, r"sonars\[up\].cone"),
         ({"obs_mode": "pixels"}, rrl.InvalidConfig, "obs_mode"),
         ({"teacher": "policy9"}, rrl.InvalidConfig, "unknown teacher `policy9`"),
-        ({"arena": "nowhere"}, rrl.InvalidArena, "no shipped arena named `nowhere`"),
+        ({"arena": "nowhere"}, rrl.InvalidArena, "unknown arena `nowhere`; shipped arenas: room"),
+        ({"arena": "rooom"}, rrl.InvalidArena, "unknown arena `rooom`; did you mean `room`?"),
+        ({"arena": "/no/such/room.toml"}, rrl.MissingFile, "no arena file `/no/such/room.toml`"),
+        ({"teacher": "polcy1"}, rrl.InvalidConfig, "did you mean `policy1`?"),
+        ({"teacher": "/no/rules.toml"}, rrl.MissingFile, "no teacher file `/no/rules.toml`"),
+        (
+            {"teachr": "policy1"},
+            rrl.InvalidConfig,
+            r"unknown keyword `teachr`; did you mean `teacher`\?",
+        ),
+        (
+            {"sped": 0.5},
+            rrl.InvalidConfig,
+            r"did you mean `speed`\? \(known: arena, obs_mode, teacher",
+        ),
         ({"render_mode": "ansi"}, rrl.InvalidConfig, "render_mode"),
     ],
 )

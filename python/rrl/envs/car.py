@@ -29,6 +29,7 @@ from gymnasium.envs.registration import EnvSpec
 
 from .._rrl import N_ACTIONS, Arena, StepOutcome, Teacher, World, render
 from ..errors import InvalidConfig
+from ..suggest import check_arena, check_keywords, check_teacher
 from .common import (
     ENV_ID,
     ArenaSpec,
@@ -42,6 +43,10 @@ from .common import (
 )
 
 __all__ = ["CarEnv", "make_car_env"]
+
+OWN_KEYWORDS = ("arena", "obs_mode", "teacher", "render_mode", "render_size", "max_episode_steps")
+"""``CarEnv``'s own keywords (beside the car's, :func:`rrl.car_config_names`), which a
+misspelt keyword is matched against too; ``max_episode_steps`` is ``gym.make``'s."""
 
 
 class CarEnv(gym.Env[Obs, np.int64]):
@@ -132,10 +137,11 @@ class CarEnv(gym.Env[Obs, np.int64]):
                 "(rrl/CarSonar-v0 registers 2000), or wrap the env in "
                 "gymnasium.wrappers.TimeLimit"
             )
+        check_keywords(config, OWN_KEYWORDS)
         check_obs_mode(obs_mode)
         check_render_mode(render_mode, self.metadata["render_modes"])
-        self.world = World(arena, 0, **config)
-        self.teacher = Teacher.load(teacher)
+        self.world = World(check_arena(arena), 0, **config)
+        self.teacher = Teacher.load(check_teacher(teacher))
         self.obs_mode = obs_mode
         self.render_mode = render_mode
         self.render_size = render_size

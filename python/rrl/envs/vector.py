@@ -25,6 +25,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from .._rrl import N_ACTIONS, N_RAW, Teacher, VecWorld, render
+from ..suggest import check_arena, check_keywords, check_teacher
 from .common import (
     ArenaSpec,
     Obs,
@@ -36,6 +37,17 @@ from .common import (
 )
 
 __all__ = ["CarVectorEnv"]
+
+OWN_KEYWORDS = (
+    "num_envs",
+    "arena",
+    "obs_mode",
+    "teacher",
+    "max_episode_steps",
+    "render_mode",
+    "render_size",
+)
+"""``CarVectorEnv``'s own keywords, beside the car's (:func:`rrl.car_config_names`)."""
 
 INFO_KEYS = ("pose", "bumper_front", "bumper_rear", "hit", "sonar", "distance_moved")
 
@@ -101,11 +113,12 @@ class CarVectorEnv(VectorEnv[Obs, npt.NDArray[np.int64], npt.NDArray[Any]]):
         render_size: tuple[int, int] = (480, 320),
         **config: Any,
     ) -> None:
+        check_keywords(config, OWN_KEYWORDS)
         check_obs_mode(obs_mode)
         check_render_mode(render_mode, self.metadata["render_modes"])
         check_max_episode_steps(max_episode_steps)
-        self.worlds = VecWorld(num_envs, arena, 0, **config)
-        self.teacher = Teacher.load(teacher)
+        self.worlds = VecWorld(num_envs, check_arena(arena), 0, **config)
+        self.teacher = Teacher.load(check_teacher(teacher))
         self.num_envs = num_envs
         self.obs_mode = obs_mode
         self.max_episode_steps = max_episode_steps

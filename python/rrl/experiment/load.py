@@ -11,11 +11,12 @@ from __future__ import annotations
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from ..errors import InvalidConfig
+from ..suggest import did_you_mean
 from .model import ExperimentConfig
 from .overrides import apply_overrides
 
@@ -90,5 +91,46 @@ def _describe(e: ValidationError) -> str:
     lines = []
     for err in e.errors():
         where = ".".join(str(p) for p in err["loc"]) or "config"
+        if err["type"] == "extra_forbidden":  # a misspelt key, in a file or a dict
+            lines.append(_unknown_field(err["loc"]))
+            continue
         lines.append(f"`{where}`: {err['msg']}")
     return "invalid experiment config: " + "; ".join(lines)
+
+
+def _unknown_field(loc: tuple[int | str, ...]) -> str:
+    """``unknown field `network.alpah`; did you mean `alpha`?; `network` has: ...``."""
+    where = ".".join(str(p) for p in loc)
+    known = _fields_at(loc[:-1])
+    hint = did_you_mean(str(loc[-1]), known)
+    owner = f"`{'.'.join(str(p) for p in loc[:-1])}` has" if len(loc) > 1 else "top-level fields"
+    return (
+        f"unknown field `{where}`"
+        + (f"; {hint}" if hint else "")
+        + f"; {owner}: {', '.join(known)}"
+    )
+
+
+def _fields_at(loc: tuple[int | str, ...]) -> list[str]:
+    """The field names of the model at ``loc`` in an experiment config (``()``: the
+    top level, ``("network",)``, ``("teacher", "stages", 0)``), or ``[]``."""
+    model: type[BaseModel] | None = ExperimentConfig
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        field = model.model_fields.get(part) if model is not None else None
+        if field is None:
+            return []
+        model = _model_in(field.annotation)
+    return sorted(model.model_fields) if model is not None else []
+
+
+def _model_in(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic model an annotation holds (``X``, ``X | None``, ``list[X]``), or None."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in get_args(annotation):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None

@@ -20,6 +20,7 @@ from pydantic import BaseModel, Field, model_validator
 from .. import _rrl
 from ..config import DEFAULT_PRESET, PRESETS
 from ..errors import InvalidConfig
+from ..suggest import check_arena, did_you_mean, unknown
 from .sections import ArenaSpec, CarSpec, NetworkSpec, StrictModel, TeacherSpec
 
 __all__ = ["ExperimentConfig", "check_key"]
@@ -59,7 +60,7 @@ class ExperimentConfig(StrictModel):
             return data
         name = data.get("preset", DEFAULT_PRESET)
         if name not in PRESETS:
-            raise ValueError(f"unknown preset `{name}`; presets: {', '.join(PRESETS)}")
+            raise ValueError(unknown("preset", name, PRESETS, known_label="presets"))
         network = dict(data.get("network") or {})
         for key, value in PRESETS[name].changes.items():
             network.setdefault(key, value)
@@ -99,7 +100,9 @@ class ExperimentConfig(StrictModel):
         path = Path(name)
         if not path.is_absolute() and self.base_dir is not None:
             path = Path(self.base_dir) / path
-        return str(path)
+        if not path.exists() and "/" not in name and not name.endswith(".toml"):
+            return str(check_arena(name))  # a misspelt shipped name: named as one
+        return str(check_arena(str(path)))
 
     def to_dict(self) -> dict[str, Any]:
         """The resolved configuration as plain data (JSON-safe)."""
@@ -120,13 +123,18 @@ def check_key(key: str) -> None:
         "arena": ArenaSpec,
         "teacher": TeacherSpec,
     }
-    top = set(ExperimentConfig.model_fields)
+    top = sorted(ExperimentConfig.model_fields)
     if not field:
         if section not in top:
-            raise InvalidConfig(f"unknown field `{key}`; top-level fields: {sorted(top)}")
+            raise InvalidConfig(unknown("field", key, top, known_label="top-level fields"))
         return
     if section not in models:
-        raise InvalidConfig(f"unknown section `{section}` in `{key}`; sections: {sorted(models)}")
-    if field not in models[section].model_fields:
-        known = sorted(models[section].model_fields)
-        raise InvalidConfig(f"unknown field `{key}`; `{section}` has: {', '.join(known)}")
+        raise InvalidConfig(unknown("section", section, sorted(models), known_label="sections"))
+    known = sorted(models[section].model_fields)
+    if field not in known:
+        hint = did_you_mean(field, known)
+        raise InvalidConfig(
+            f"unknown field `{key}`"
+            + (f"; {hint}" if hint else "")
+            + f"; `{section}` has: {', '.join(known)}"
+        )

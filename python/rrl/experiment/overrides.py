@@ -17,6 +17,7 @@ from typing import Any
 
 from ..config import PRESETS, NetworkConfig
 from ..errors import InvalidConfig
+from ..suggest import unknown
 from .model import check_key
 
 if sys.version_info >= (3, 11):
@@ -31,7 +32,7 @@ def switch_preset(data: dict[str, Any], name: Any) -> dict[str, Any]:
     """``data`` with preset ``name``: every network field that some preset sets takes
     this preset's value (``paper``'s where this one keeps the paper's)."""
     if name not in PRESETS:
-        raise InvalidConfig(f"unknown preset `{name}`; presets: {', '.join(PRESETS)}")
+        raise InvalidConfig(unknown("preset", name, PRESETS, known_label="presets"))
     owned = {k for p in PRESETS.values() for k in p.changes}
     paper = NetworkConfig().to_dict()  # the paper's defaults, as written in config.py
     values = {k: PRESETS[name].changes.get(k, paper[k]) for k in owned}

@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
 
 from .. import _rrl
 from ..config import NetworkConfig
+from ..suggest import check_teacher, unknown
 
 __all__ = [
     "ArenaSpec",
@@ -75,8 +76,8 @@ class ArenaSpec(StrictModel):
         if self.random_seed is not None:
             raise ValueError("give `family` (with `seed`) or `random_seed`, not both")
         if self.family not in _rrl.Arena.families():
-            known = ", ".join(_rrl.Arena.families())
-            raise ValueError(f"unknown arena family `{self.family}`; families: {known}")
+            known = _rrl.Arena.families()
+            raise ValueError(unknown("arena family", self.family, known, known_label="families"))
         if self.seed is None:
             raise ValueError(f"`family = {self.family!r}` needs `seed` (the draw's seed)")
         return self
@@ -222,6 +223,7 @@ def _teacher(policy: str | None, rules: list[dict[str, Any]] | None) -> _rrl.Tea
     if rules is not None:
         return _rrl.Teacher.from_rules(rules)
     assert policy is not None
+    check_teacher(policy, aliases=_POLICY_ALIASES)
     return _rrl.Teacher.load(_POLICY_ALIASES.get(policy.lower(), policy))
 
 
