@@ -111,7 +111,7 @@ class Preset:
 
 
 PRESETS: dict[str, Preset] = {
-    "paper": Preset("paper", {}, "Appendix D's parameters, unchanged.."),
+    "paper": Preset("paper", {}, "Appendix D's parameters, unchanged."),
     "fast-predictor": Preset(
         "fast-predictor",
         {"mu": 0.05},
@@ -161,5 +161,6 @@ def _preset(name: str) -> Preset:
     try:
         return PRESETS[name]
     except KeyError:
-        known = ", ".join(PRESETS)
-        raise InvalidConfig(f"unknown preset `{name}`; presets: {known}") from None
+        from .suggest import unknown
+
+        raise InvalidConfig(unknown("preset", name, PRESETS, known_label="presets")) from None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import os
 import re
 import signal
@@ -12,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+import rrl
 from rrl import cli
 from rrl.runs import load
 
@@ -201,3 +203,72 @@ def test_set_keys_are_config_fields_only_and_flags_win(
         assert cli.main(args) == 1, bad
         err = capsys.readouterr().err
         assert err.startswith("rrl: ") and err.count("\n") == 1, err
+
+
+def _all_parsers() -> list[argparse.ArgumentParser]:
+    top = cli.parser()
+    subs = next(a for a in top._actions if isinstance(a, argparse._SubParsersAction))
+    return [top, *subs.choices.values()]
+
+
+def test_every_command_and_option_is_described() -> None:
+    for p in _all_parsers():
+        assert p.description, p.prog
+        for action in p._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                assert all(c.help for c in action._choices_actions)
+                continue
+            assert action.help and action.help != argparse.SUPPRESS, (p.prog, action.dest)
+            assert "rrl." not in action.help and "MODEL.md" not in action.help, action.help
+
+
+@pytest.mark.parametrize("cmd", ["run", "sweep"])
+def test_run_and_sweep_help_list_what_ships(cmd: str) -> None:
+    from rrl.experiment import shipped_experiments
+
+    text = " ".join(_help(cmd).split())
+    for name in [*shipped_experiments(), *rrl.PRESETS, *rrl.Arena.names(), *rrl.arenas.FAMILIES]:
+        assert f" {name} " in f" {text} ".replace(",", " "), (cmd, name)
+    for name in rrl.Teacher.names():
+        assert name in text, name
+    assert "Experiment 1 of the paper" in text and "robust (default)" in text
+
+
+def _help(cmd: str) -> str:
+    sub = next(p for p in _all_parsers() if p.prog == f"rrl {cmd}")
+    return sub.format_help()
+
+
+def test_reproduce_writes_under_runs_unless_doc_is_given(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import rrl.study.results as results
+
+    seen: dict[str, object] = {}
+
+    def fake(doc: Path | None, runs: Path, **kw: object) -> Path:
+        seen.update(doc=doc, runs=runs, **kw)
+        return runs / "RESULTS.md" if doc is None else doc
+
+    monkeypatch.setattr(results, "write_results", fake)
+    assert cli.main(["reproduce", "--full"]) == 0
+    assert seen["doc"] is None and seen["runs"] == Path("runs/results") and seen["bar"] is None
+    assert cli.main(["reproduce", "--full", "--doc", "d.md", "--no-progress"]) == 0
+    assert seen["doc"] == Path("d.md") and seen["bar"] is False
+    assert cli.parser().parse_args(["reproduce"]).out == "runs/reproduce"
+
+
+def test_the_study_bar_is_drawn_only_when_asked(capsys: pytest.CaptureFixture[str]) -> None:
+    from rrl.study.progress import StudyBar
+
+    with StudyBar(4, show=True, desc="study") as bar:
+        bar(1)
+        bar(3)
+        bar.say("phase two")
+    captured = capsys.readouterr()
+    assert "study" in captured.err and "4/4" in captured.err and "phase two" in captured.out
+    with StudyBar(4) as quiet:  # stderr is not a terminal under pytest
+        quiet(2)
+        quiet.say("alone")
+    captured = capsys.readouterr()
+    assert quiet.done == 2 and not quiet.shown and captured.err == "" and "alone" in captured.out

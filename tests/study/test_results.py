@@ -9,16 +9,21 @@ import pytest
 
 from rrl import cli, study
 from rrl.study import beyond, methods
+from rrl.study.tables import EXPERIMENTS
 from rrl.sweep import run_tasks
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # Run as a user would, from a folder of theirs, without --doc or --runs: everything
+    # lands under runs/, nothing in a docs/ folder of the current directory.
     root = tmp_path_factory.mktemp("results")
-    doc, runs = root / "docs" / "RESULTS.md", root / "runs"
-    args = ["reproduce", "--full", "--seeds", "1", "--steps", "150"]
-    assert cli.main([*args, "--doc", str(doc), "--runs", str(runs), "--workers", "2"]) == 0
-    return doc
+    args = ["reproduce", "--full", "--seeds", "1", "--steps", "150", "--workers", "2"]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(root)
+        assert cli.main(args) == 0
+    assert not (root / "docs").exists()
+    return root / "runs" / "results" / "RESULTS.md"
 
 
 def test_the_document_has_every_section_and_figure(written: Path) -> None:
@@ -55,8 +60,27 @@ def test_the_document_has_every_section_and_figure(written: Path) -> None:
     assert "--seeds 1 --steps 150" in text
 
 
+def test_the_progress_bar_counts_every_run_of_the_study(written: Path) -> None:
+    from rrl.study import design
+
+    runs = written.parent
+    seeds = [0]
+    on_disk = len(list(runs.rglob("summary.json"))) + len(list(runs.rglob("seed-*.parquet")))
+    total = (
+        design.count_runs(study.variants(), seeds)
+        + len(methods.planned_runs(methods.METHODS, EXPERIMENTS, seeds, 150, runs / "methods"))
+        + beyond.count(runs / "beyond", 150, beyond.SEEDS[:1])
+    )
+    assert total == on_disk
+    counted: list[int] = []
+    study.run_study(
+        study.variants(), seeds, 150, runs, workers=2, progress=False, on_done=counted.append
+    )
+    assert sum(counted) == design.count_runs(study.variants(), seeds)  # resumed: all at once
+
+
 def test_a_second_run_reuses_the_finished_runs(written: Path) -> None:
-    runs = written.parent.parent / "runs"
+    runs = written.parent
     before = {p: p.stat().st_mtime_ns for p in runs.rglob("summary.json")}
     cached = {p: p.stat().st_mtime_ns for p in (runs / "methods").rglob("*.parquet")}
     assert before and cached

@@ -164,22 +164,28 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
+    bar = False if args.no_progress else None  # None: a bar only on a terminal
     if args.full:
         from ..study.results import write_results
 
         doc = write_results(
-            Path(args.doc),
+            None if args.doc is None else Path(args.doc),
             Path(args.runs),
             seeds=args.seeds or 20,
             steps=args.steps,
             workers=args.workers,
+            bar=bar,
         )
         print(f"wrote {doc}")
         return 0
     from ..study.reproduce import reproduce
 
     report = reproduce(
-        Path(args.out), seeds=args.seeds or 10, steps=args.steps, preset=args.preset or "paper"
+        Path(args.out),
+        seeds=args.seeds or 10,
+        steps=args.steps,
+        preset=args.preset or "paper",
+        bar=bar,
     )
     print(f"wrote {report}")
     return 0

@@ -1,39 +1,112 @@
 """The ``rrl`` argument parser: one sub-command per job, each bound to its function in
-:mod:`rrl.cli.commands`, with the examples every ``rrl --help`` ends with."""
+:mod:`rrl.cli.commands`, with the examples every ``rrl --help`` ends with. What ships
+(experiments, presets, arenas, teachers) is listed from the package itself
+(:func:`catalogue`), so the help cannot fall behind it."""
 
 from __future__ import annotations
 
 import argparse
+import textwrap
 
 from .. import __version__
 from .commands import cmd_demo, cmd_plot, cmd_reproduce, cmd_run, cmd_sweep
 
 EPILOG = """examples:
   rrl demo                                     learn collision avoidance in `room`, write figures
-  rrl run collision --seed 3 --out runs/c3     one run of experiments/collision.toml
-  rrl run experiments/exploration.toml --set network.alpha=0.2
+  rrl run collision --seed 3 --out runs/c3     one run of the shipped `collision` experiment
+  rrl run exploration --set network.alpha=0.2 --set arena.name=lab
   rrl sweep policies --seeds 20                policies 1, 2, 3A, 3B, 20 seeds each
   rrl sweep collision --seeds 10 --grid network.alpha=0.05,0.1,0.2
   rrl plot runs/c3                             figures of a run (or of a sweep folder)
-  rrl reproduce --out reports/paper            the paper's experiments beside its numbers
+  rrl reproduce                                the paper's experiments beside its numbers
 """
+
+WIDTH = 88
+
+
+def _first_sentence(text: str) -> str:
+    flat = " ".join(text.split())
+    end = flat.find(". ")
+    return flat if end < 0 else flat[: end + 1]
+
+
+def _experiment_summary(name: str) -> str:
+    """The first sentence of a shipped experiment file's opening comment."""
+    from ..experiment.load import EXPERIMENTS_DIR
+
+    lines = []
+    for line in (EXPERIMENTS_DIR / f"{name}.toml").read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line.lstrip("# "))
+    return _first_sentence(" ".join(lines)) or name
+
+
+def _entries(rows: list[tuple[str, str]]) -> list[str]:
+    width = max(len(k) for k, _ in rows) + 2
+    out = []
+    for key, text in rows:
+        wrapped = textwrap.wrap(text, WIDTH - width - 2) or [""]
+        out.append(f"  {key.ljust(width)}{wrapped[0]}")
+        out += [" " * (width + 2) + w for w in wrapped[1:]]
+    return out
+
+
+def catalogue() -> str:
+    """What ships, for ``rrl run --help`` and ``rrl sweep --help``: the experiments (by
+    the first sentence of their files), the presets (by what each is for), the arenas,
+    the arena families and the teachers, read from the package."""
+    from .. import _rrl
+    from ..config import DEFAULT_PRESET, PRESETS
+    from ..experiment import shipped_experiments
+
+    experiments = [(n, _experiment_summary(n)) for n in shipped_experiments()]
+    presets = [
+        (n + (" (default)" if n == DEFAULT_PRESET else ""), _first_sentence(p.why))
+        for n, p in PRESETS.items()
+    ]
+    arenas = [(n, _rrl.Arena.load(n).description) for n in _rrl.Arena.names()]
+    families = ", ".join(_rrl.Arena.families())
+    teachers = ", ".join(_rrl.Teacher.names())
+    lines = ["shipped experiments (CONFIG: a name below, or the path of a TOML file):"]
+    lines += _entries(experiments)
+    lines += ["", "presets (--preset NAME; --set network.FIELD=... still wins):"]
+    lines += _entries(presets)
+    lines += ["", "arenas (--set arena.name=NAME, or the path of an arena TOML file):"]
+    lines += _entries(arenas)
+    lines += textwrap.wrap(
+        f"seeded arena families (--set arena.family=NAME --set arena.seed=N): {families}",
+        WIDTH,
+        initial_indent="",
+        subsequent_indent="  ",
+    )
+    lines += textwrap.wrap(
+        f"teachers (--set teacher.policy=NAME): {teachers}", WIDTH, subsequent_indent="  "
+    )
+    return "\n".join(lines) + "\n"
 
 
 def add_config(p: argparse.ArgumentParser) -> None:
-    p.add_argument("config", help="experiment TOML file, or a shipped name (collision, ...)")
+    p.add_argument(
+        "config",
+        metavar="CONFIG",
+        help="a shipped experiment's name (listed below) or the path of an experiment TOML file",
+    )
     p.add_argument(
         "--set",
         dest="sets",
         action="append",
         default=[],
         metavar="SECTION.FIELD=VALUE",
-        help="override a config field (repeatable), e.g. network.alpha=0.2",
+        help="override a config field (repeatable), e.g. network.alpha=0.2 or "
+        "arena.name=lab; a misspelt field is named with the closest valid one",
     )
     p.add_argument("--steps", type=int, help="control steps (overrides the config)")
     p.add_argument(
         "--preset",
-        help="network parameters to start from: robust (the default), paper or "
-        "fast-predictor (rrl.PRESETS); --set network.* still wins",
+        metavar="NAME",
+        help="network parameters to start from (listed below; default robust); "
+        "--set network.* still wins",
     )
     p.add_argument(
         "--allow-python",
@@ -43,21 +116,49 @@ def add_config(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _sub(
+    sub: argparse._SubParsersAction[argparse.ArgumentParser],
+    name: str,
+    summary: str,
+    description: str,
+    epilog: str | None = None,
+) -> argparse.ArgumentParser:
+    return sub.add_parser(
+        name,
+        help=summary,
+        description=textwrap.fill(description, WIDTH),
+        epilog=epilog,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser, one sub-command per job."""
     p = argparse.ArgumentParser(
         prog="rrl",
-        description="Rapid reinforcement learning of reactive robot controllers "
-        "(Fagg, Lotspeich, Hoff & Bekey): a teacher gives only rewards and punishments, "
-        "and a simulated radio-controlled car with five sonars and two bumpers learns "
-        "a reactive control policy.",
+        description=textwrap.fill(
+            "Rapid reinforcement learning of reactive robot controllers (Fagg, Lotspeich, "
+            "Hoff & Bekey): a teacher gives only rewards and punishments, and a simulated "
+            "radio-controlled car with five sonars and two bumpers learns a reactive "
+            "control policy. `rrl COMMAND --help` explains each command.",
+            WIDTH,
+        ),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--version", action="version", version=f"rrl {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    shipped = catalogue()
 
-    r = sub.add_parser("run", help="run one experiment and save its run directory")
+    r = _sub(
+        sub,
+        "run",
+        "run one experiment and save its run directory",
+        "Runs one experiment (a shipped one or a TOML file) for its steps, learning "
+        "online, prints what the car did, and writes a run directory: the resolved "
+        "config, the per-step metrics (Parquet), the trained network and the figures.",
+        shipped,
+    )
     add_config(r)
     r.add_argument("--seed", type=int, help="seed (overrides the config)")
     r.add_argument(
@@ -73,7 +174,15 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--gif", action="store_true", help="also write an animated GIF of the car")
     r.set_defaults(func=cmd_run)
 
-    s = sub.add_parser("sweep", help="run an experiment over seeds and a parameter grid")
+    s = _sub(
+        sub,
+        "sweep",
+        "run an experiment over seeds and a parameter grid",
+        "Runs an experiment for seeds 0..N-1 at every point of a parameter grid, on every "
+        "core, and writes one run directory per run and summary.csv. A sweep that is "
+        "stopped (Ctrl-C) or run again resumes: finished runs are kept.",
+        shipped,
+    )
     add_config(s)
     s.add_argument("--seeds", type=int, default=20, help="seeds 0..N-1 per grid point (20)")
     s.add_argument(
@@ -86,41 +195,86 @@ def parser() -> argparse.ArgumentParser:
         "--out", help="sweep folder (default runs/sweep-<config>-<preset>[-steps<n>][-<sets>])"
     )
     s.add_argument("--workers", type=int, help="processes (default: every core)")
-    s.add_argument("--backend", choices=("process", "ray"), default="process")
-    s.add_argument("--ray-address", help="Ray cluster address (default: a local Ray)")
+    s.add_argument(
+        "--backend",
+        choices=("process", "ray"),
+        default="process",
+        help="where the runs go: `process`, a pool of processes on this machine (the "
+        "default); `ray`, a Ray cluster (needs `pip install ray`)",
+    )
+    s.add_argument(
+        "--ray-address",
+        metavar="ADDRESS",
+        help="with --backend ray: the cluster to join, e.g. ray://host:10001 (default: "
+        "start a Ray on this machine)",
+    )
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=cmd_sweep)
 
-    pl = sub.add_parser("plot", help="draw the figures of a run or a sweep folder")
+    pl = _sub(
+        sub,
+        "plot",
+        "draw the figures of a run or a sweep folder",
+        "Draws the figures of a run directory (reinforcement, hits, actions, paths, "
+        "feature detectors) or, for a sweep folder, the reinforcement of all its runs "
+        "by grid point. A damaged run is named and skipped.",
+    )
     pl.add_argument("path", help="a run directory or a sweep folder")
     pl.add_argument("--out", help="where to write (default <path>/figures)")
     pl.add_argument("--gif", action="store_true", help="also an animated GIF (runs only)")
     pl.set_defaults(func=cmd_plot)
 
-    rp = sub.add_parser("reproduce", help="run the paper's experiments and write a report")
-    rp.add_argument("--out", default="reports/paper", help="report folder (reports/paper)")
+    rp = _sub(
+        sub,
+        "reproduce",
+        "run the paper's experiments and write a report beside its numbers",
+        "Runs the paper's experiments (policies 1, 2, 3A, 3B and exploration) over "
+        "seeds with one preset and writes a report (report.md, claims.json, figures) "
+        "that sets every result beside the paper's and says whether it is matched. "
+        "--full runs the whole study behind docs/RESULTS.md instead: both presets, the "
+        "ablations, a sensitivity sweep, every arena and the baselines (hours on two "
+        "cores). Everything goes under runs/ unless --out or --doc say otherwise; a "
+        "second call resumes. A progress bar counts the runs on a terminal.",
+    )
+    rp.add_argument(
+        "--out", default="runs/reproduce", help="report folder (default runs/reproduce)"
+    )
     rp.add_argument("--seeds", type=int, help="seeds per experiment (10; --full: 20)")
     rp.add_argument("--steps", type=int, default=2000, help="steps per run (2000)")
     rp.add_argument(
         "--full",
         action="store_true",
-        help="the whole reproduction study (presets, ablations, sensitivity, arenas, baselines) "
-        "written to --doc",
+        help="the whole reproduction study (presets, ablations, sensitivity, arenas, "
+        "baselines) written to --doc",
     )
     rp.add_argument(
-        "--doc", default="docs/RESULTS.md", help="--full: the document (docs/RESULTS.md)"
+        "--doc",
+        help="--full: the document to write (default <runs>/RESULTS.md; "
+        "--doc docs/RESULTS.md replaces the shipped one)",
     )
-    rp.add_argument("--runs", default="runs/results", help="--full: run folders (runs/results)")
+    rp.add_argument(
+        "--runs", default="runs/results", help="--full: run folders (default runs/results)"
+    )
     rp.add_argument("--workers", type=int, help="--full: processes (default: every core)")
-    rp.add_argument("--preset", help="without --full: the preset to run (paper)")
+    rp.add_argument(
+        "--preset",
+        metavar="NAME",
+        help="without --full: the preset to run (default paper; robust, fast-predictor)",
+    )
+    rp.add_argument(
+        "--no-progress", action="store_true", help="no progress bar, even on a terminal"
+    )
     rp.set_defaults(func=cmd_reproduce)
 
-    d = sub.add_parser(
+    d = _sub(
+        sub,
         "demo",
-        help="learn collision avoidance in `room` and write the figures",
-        description="Runs experiments/collision.toml (policy 3B in the room of the paper's "
-        "Figure 8), prints the learning curve and writes the run directory with figures. "
-        "--synthetic runs the simulator-free demo instead.",
+        "learn collision avoidance in `room` and write the figures",
+        "Runs the shipped `collision` experiment (policy 3B: a hit gives -1.0, any other "
+        "step +0.8, in the 6 m x 4 m room of the paper's Figure 8) with the default "
+        "preset and, beside it, with the paper's parameters on the same seed; prints "
+        "both learning curves with what to look for and writes the run directory with "
+        "figures. --synthetic runs a simulator-free demo on four sensed situations.",
     )
     d.add_argument("--steps", type=int, default=2000, help="control steps (default 2000)")
     d.add_argument("--seed", type=int, default=0, help="random seed (default 0)")

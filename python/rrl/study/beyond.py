@@ -12,7 +12,7 @@ numbers against :data:`TARGETS` and writes docs/RESULTS.md's section.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -85,15 +85,30 @@ def tasks(out: Path, steps: int, seeds: Sequence[int] = SEEDS) -> list[Task]:
     ]
 
 
+def count(out: Path, steps: int = 2000, seeds: Sequence[int] = SEEDS) -> int:
+    """How many runs :func:`run` reports (rrl's and the baselines'), done or not."""
+    chosen = [x for x in methods.METHODS if x.name in BASELINES]
+    planned = sum(
+        len(methods.planned_runs(chosen, EXPERIMENTS, seeds, steps, out / "methods", arena=p))
+        for p in PLACES
+    )
+    return len(settings()) * len(EXPERIMENTS) * len(PLACES) * len(seeds) + planned
+
+
 def run(
-    out: Path, steps: int = 2000, seeds: Sequence[int] = SEEDS, workers: int | None = None
+    out: Path,
+    steps: int = 2000,
+    seeds: Sequence[int] = SEEDS,
+    workers: int | None = None,
+    on_done: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
     """Run (or resume) every setting and baseline; one row of measures per run, with
-    ``method``, ``experiment``, ``arena`` (the place) and ``seed``."""
+    ``method``, ``experiment``, ``arena`` (the place) and ``seed``. ``on_done(n)``: as
+    :func:`rrl.sweep.run_tasks`'s."""
     labels = {
         st.key(e, p): (st.label, e, p) for st in settings() for e in EXPERIMENTS for p in PLACES
     }
-    frame = run_tasks(tasks(out, steps, seeds), workers=workers, progress=False)
+    frame = run_tasks(tasks(out, steps, seeds), workers=workers, progress=False, on_done=on_done)
     rows = []
     for r in frame.itertuples():
         label, exp, place = labels[str(r.variant)]
@@ -106,7 +121,14 @@ def run(
     mruns = []
     for place in PLACES:
         mruns += methods.run_methods(
-            chosen, EXPERIMENTS, seeds, steps, out / "methods", workers=workers or 2, arena=place
+            chosen,
+            EXPERIMENTS,
+            seeds,
+            steps,
+            out / "methods",
+            workers=workers or 2,
+            arena=place,
+            on_done=on_done,
         )
     return pd.concat([pd.DataFrame(rows), methods.method_measures(mruns)], ignore_index=True)
 

@@ -13,7 +13,7 @@ interrupted study resumes; :func:`study_measures` reads every run back into one 
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -176,9 +176,18 @@ def run_study(
     out: Path,
     workers: int | None = None,
     progress: bool = True,
+    on_done: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
-    """Run (or resume) the variants over the seeds; one summary row per run."""
-    return run_tasks(study_tasks(vs, seeds, steps, out), workers=workers, progress=progress)
+    """Run (or resume) the variants over the seeds; one summary row per run.
+    ``on_done(n)``: as :func:`rrl.sweep.run_tasks`'s."""
+    return run_tasks(
+        study_tasks(vs, seeds, steps, out), workers=workers, progress=progress, on_done=on_done
+    )
+
+
+def count_runs(vs: Sequence[Variant], seeds: Sequence[int]) -> int:
+    """How many runs :func:`run_study` makes of ``vs`` over ``seeds``."""
+    return sum(len(v.seeds or seeds) for v in vs)
 
 
 def study_measures(vs: Sequence[Variant], frame: pd.DataFrame) -> pd.DataFrame:

@@ -110,21 +110,16 @@ def _finished(task: MethodRun) -> bool:
     return p.exists() and pq.read_metadata(p).num_rows == task.steps
 
 
-def run_methods(
+def planned_runs(
     methods: Sequence[Method],
     experiments: Sequence[str],
     seeds: Sequence[int],
     steps: int,
     out: Path,
-    workers: int = 2,
     arena: str = "room",
 ) -> list[MethodRun]:
-    """Run every (method, experiment, seed) not cached yet, and return all the runs. A
-    method that cannot run here (torch missing) is still reported when every one of
-    its runs is in the cache, and left out otherwise. ``arena``: ``room``, or a family
-    (each seed drives in that seed's arena of the family). The runs go to the sweep's
-    pool (:func:`rrl.sweep.process_map`); on Ctrl-C its workers are stopped, the
-    cached runs stay, and :class:`rrl.SweepInterrupted` counts them."""
+    """The runs :func:`run_methods` reports: every (method, experiment, seed) of the
+    methods that can run here, or whose runs are all cached."""
     runs = []
     for m in methods:
         base = out / _slug(m.name) if arena == "room" else out / _slug(m.name) / arena
@@ -135,11 +130,35 @@ def run_methods(
         ]
         if m.available() or all(_finished(r) for r in mine):
             runs += mine
+    return runs
+
+
+def run_methods(
+    methods: Sequence[Method],
+    experiments: Sequence[str],
+    seeds: Sequence[int],
+    steps: int,
+    out: Path,
+    workers: int = 2,
+    arena: str = "room",
+    on_done: Callable[[int], None] | None = None,
+) -> list[MethodRun]:
+    """Run every (method, experiment, seed) not cached yet, and return all the runs. A
+    method that cannot run here (torch missing) is still reported when every one of
+    its runs is in the cache, and left out otherwise. ``arena``: ``room``, or a family
+    (each seed drives in that seed's arena of the family). The runs go to the sweep's
+    pool (:func:`rrl.sweep.process_map`); on Ctrl-C its workers are stopped, the
+    cached runs stay, and :class:`rrl.SweepInterrupted` counts them. ``on_done(n)``:
+    as :func:`rrl.sweep.run_tasks`'s."""
+    runs = planned_runs(methods, experiments, seeds, steps, out, arena)
     todo = [r for r in runs if not _finished(r)]
+    if on_done is not None:
+        on_done(len(runs) - len(todo))
     results = process_map(_execute, todo, workers)
     try:
         for _ in results:
-            pass
+            if on_done is not None:
+                on_done(1)
     except KeyboardInterrupt:
         results.close()  # stops the pool's workers now
         finished = sum(_finished(r) for r in runs)

@@ -11,14 +11,15 @@ run directories behind every number (``runs/``; a second call resumes).
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
 
 from .. import _rrl, plots
 from ..errors import InvalidConfig
+from ..suggest import unknown
 from . import design
+from .progress import StudyBar
 from .tables import curves_table, markdown, policies_table, preset_claims
 
 
@@ -36,15 +37,20 @@ def reproduce(
     seeds: int = 10,
     steps: int = 2000,
     preset: str = "paper",
-    progress: Callable[[str], None] = print,
+    bar: bool | None = None,
 ) -> Path:
-    """Run the experiments and write ``out/report.md`` with figures; returns its path."""
+    """Run the experiments and write ``out/report.md`` with figures; returns its path.
+    ``bar``: a progress bar over the runs (default: only on a terminal)."""
     if preset not in design.PRESET_NAMES:
-        raise InvalidConfig(f"unknown preset `{preset}`; presets: {', '.join(design.PRESET_NAMES)}")
+        raise InvalidConfig(unknown("preset", preset, design.PRESET_NAMES, known_label="presets"))
     out.mkdir(parents=True, exist_ok=True)
     vs = [v for v in design.variants() if v.group == "reproduction" and v.preset == preset]
-    progress(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
-    frame = design.run_study(vs, list(range(seeds)), steps, out / "runs", progress=False)
+    seed_list = list(range(seeds))
+    with StudyBar(design.count_runs(vs, seed_list), show=bar, desc="reproduce") as counter:
+        counter.say(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
+        frame = design.run_study(
+            vs, seed_list, steps, out / "runs", progress=False, on_done=counter
+        )
     m = design.study_measures(vs, frame)
     table = preset_claims(m, preset)
 

@@ -1,4 +1,5 @@
-"""``rrl reproduce --full``: the reproduction study, written to ``docs/RESULTS.md``.
+"""``rrl reproduce --full``: the reproduction study, written to ``runs/results/RESULTS.md``
+(``--doc docs/RESULTS.md`` writes the shipped document).
 
 Top to bottom: run (or resume) every variant of ``rrl.study.design`` and every method of
 ``rrl.study.methods`` on the same seeds, read each run into ``rrl.analysis.measures``, and
@@ -9,7 +10,6 @@ the prose that interprets them (:mod:`rrl.study.text`) computes every number it 
 from __future__ import annotations
 
 import platform
-from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
@@ -17,6 +17,7 @@ import pandas as pd
 from .. import _rrl, plots
 from ..plots import study_figures as study_plots
 from . import beyond, beyond_tables, claims, design, methods
+from .progress import StudyBar
 from .tables import (
     EXPERIMENTS,
     MAIN_VARIANT,
@@ -34,23 +35,52 @@ from .text import findings, method_notes
 
 
 def write_results(
-    doc: Path = Path("docs/RESULTS.md"),
+    doc: Path | None = None,
     runs: Path = Path("runs/results"),
     seeds: int = 20,
     steps: int = 2000,
     workers: int | None = None,
-    progress: Callable[[str], None] = print,
+    bar: bool | None = None,
 ) -> Path:
-    """Run the whole study and write ``doc`` with its figures beside it."""
+    """Run the whole study and write ``doc`` (default ``<runs>/RESULTS.md``; the
+    shipped one is ``docs/RESULTS.md``) with its figures beside it. ``bar``: one
+    progress bar over every run of the study (default: only on a terminal)."""
+    doc = runs / "RESULTS.md" if doc is None else doc
     figs = doc.parent / "figures"
     figs.mkdir(parents=True, exist_ok=True)
     seed_list = list(range(seeds))
     vs = design.variants()
+    mdir = runs / "methods"
+    total = (
+        design.count_runs(vs, seed_list)
+        + len(methods.planned_runs(methods.METHODS, EXPERIMENTS, seed_list, steps, mdir))
+        + beyond.count(runs / "beyond", steps, beyond.SEEDS[:seeds])
+    )
+    with StudyBar(total, show=bar) as counter:
+        return _write(doc, runs, figs, vs, seed_list, steps, workers, counter)
+
+
+def _write(
+    doc: Path,
+    runs: Path,
+    figs: Path,
+    vs: list[design.Variant],
+    seed_list: list[int],
+    steps: int,
+    workers: int | None,
+    counter: StudyBar,
+) -> Path:
+    progress = counter.say
+    seeds = len(seed_list)
     progress(f"rrl: {len(vs)} variants x {seeds} seeds x {steps} steps ...")
-    frame = design.run_study(vs, seed_list, steps, runs, workers=workers, progress=False)
+    frame = design.run_study(
+        vs, seed_list, steps, runs, workers=workers, progress=False, on_done=counter
+    )
     m = design.study_measures(vs, frame)
     progress(f"other methods: {[x.name for x in methods.METHODS if x.available()]} ...")
-    mruns = methods.run_methods(methods.METHODS, EXPERIMENTS, seed_list, steps, runs / "methods")
+    mruns = methods.run_methods(
+        methods.METHODS, EXPERIMENTS, seed_list, steps, runs / "methods", on_done=counter
+    )
     mm = methods.method_measures(mruns)
     m.to_csv(runs / "measures.csv", index=False)
     mm.to_csv(runs / "method_measures.csv", index=False)
@@ -64,7 +94,7 @@ def write_results(
     progress(
         f"beyond the tuned room: {len(beyond.settings())} learners, {len(beyond.PLACES)} places"
     )
-    bm = beyond.run(runs / "beyond", steps, beyond.SEEDS[:seeds], workers=workers)
+    bm = beyond.run(runs / "beyond", steps, beyond.SEEDS[:seeds], workers=workers, on_done=counter)
     bm.to_csv(runs / "beyond_measures.csv", index=False)
     text = _document(
         m, mm, fig5, detectors, figures, seeds, steps, beyond_tables.section(bm, steps)
@@ -197,7 +227,8 @@ def _document(
     parts.append(
         "## Commands\n\n```\n"
         "pip install '.[sb3]'                            # torch, for the DQN and PPO rows\n"
-        "rrl reproduce --full --seeds 20 --steps 2000   # this file (runs in runs/results)\n"
+        "rrl reproduce --full --seeds 20 --steps 2000 --doc docs/RESULTS.md\n"
+        "                                # this file (its runs in runs/results)\n"
         "python benches/predictor_speed.py              # how fast P learns, per preset\n"
         "python benches/baselines.py   # benches/results/baselines.json\n"
         "python benches/ablations.py   # benches/results/ablations_controllers.json\n```"

@@ -18,7 +18,7 @@ import os
 import secrets
 import sys
 import time
-from collections.abc import Generator, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Generator, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -123,11 +123,14 @@ def run_tasks(
     ray_address: str | None = None,
     progress: bool = True,
     out: str | None = None,
+    on_done: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
     """Run the tasks that are not finished yet (of any configs: a study mixes several),
     and return one summary row per task, sorted by variant and seed. On Ctrl-C the
     workers are stopped and :class:`rrl.SweepInterrupted` says how many of the tasks
-    are done (``out`` names the folder in its message)."""
+    are done (``out`` names the folder in its message). ``on_done(n)`` is told of
+    finished tasks as they come: first those finished before (possibly 0), then one by
+    one (a study's progress bar over several calls counts with it)."""
     if backend not in ("process", "ray"):
         raise InvalidConfig(f"unknown backend `{backend}`; expected `process` or `ray`")
     if not all_tasks:
@@ -136,6 +139,8 @@ def run_tasks(
     todo = [t for t, d in zip(all_tasks, done, strict=True) if d is None]
     rows = [_summary_row(t, d) for t, d in zip(all_tasks, done, strict=True) if d is not None]
     _announce_reruns(todo)
+    if on_done is not None:
+        on_done(len(rows))
     n_workers = max(1, workers or os.cpu_count() or 1)
     steps = max((int(t.config["steps"]) for t in todo), default=0)
     where = out or os.path.commonpath([t.out for t in all_tasks])
@@ -147,6 +152,8 @@ def run_tasks(
     try:
         for row in _progress(results, len(todo), steps, progress):
             rows.append(row)
+            if on_done is not None:
+                on_done(1)
     except KeyboardInterrupt:
         results.close()  # stops the pool's workers now, not when it is collected
         # Counted on disk: a run may have finished after the last one reported.
