@@ -150,7 +150,12 @@ def sim_demo(
 
             arena = mine.world().arena
             plots.save_all(
-                mine.metrics, mine.network.state(), arena, arena.bounds, folder / "figures"
+                mine.metrics,
+                mine.network.state(),
+                arena,
+                arena.bounds,
+                folder / "figures",
+                title=plots.run_title(mine.config),
             )
         except Exception as e:  # matplotlib missing, or a figure failing: keep the run
             print(f"(no figures: {e})")

@@ -118,7 +118,8 @@ def test_reinforcement_curves_draws_both_curves(
     }[shape]
     fig = plots.reinforcement_curves(data, window=20, path=tmp_path / "r.png", title="t")
     assert isinstance(fig, Figure)
-    assert len(fig.axes) == (2 if shape == "variants" else 1)
+    # R and R' above, the hits per 100 steps below, for each panel
+    assert len(fig.axes) == (4 if shape == "variants" else 2)
     labels = [line.get_label() for line in fig.axes[0].get_lines()]
     assert labels[:2] == ["actual R", "internal R'"]
     _assert_image(tmp_path / "r.png")
@@ -127,6 +128,7 @@ def test_reinforcement_curves_draws_both_curves(
 def test_reinforcement_curves_band_spans_the_seeds(sweep: pd.DataFrame) -> None:
     fig = plots.reinforcement_curves(sweep, window=10)
     assert len(fig.axes[0].collections) == 2  # one IQR band per curve
+    assert len(fig.axes[1].collections) == 1  # and one for the hits
 
 
 def test_reinforcement_curves_rejects_unknown_stat(sweep: pd.DataFrame) -> None:
@@ -307,7 +309,11 @@ def test_the_study_figures_draw_one_panel_per_axis_and_one_bar_per_method(
         pd.DataFrame(rows), "collision", "final_hit", tmp_path / "s.png"
     )
     visible = [ax for ax in fig.axes if ax.get_visible()]
-    assert [ax.get_title() for ax in visible] == ["network.alpha", "car.speed", "network.beta"]
+    assert [ax.get_xlabel() for ax in visible] == [
+        "learning rate \u03b1 of W",
+        "speed (m/s)",
+        "network: beta",  # a field without words of its own: its section and name
+    ]
     assert (tmp_path / "s.png").stat().st_size > 1000
     table = pd.DataFrame(
         [
@@ -331,3 +337,230 @@ def test_draw_arena_draws_a_shipped_arena_and_names_missing_bounds() -> None:
     assert ax.get_aspect() == 1.0
     with pytest.raises(rrl.InvalidArena, match="bounds"):
         plots.draw_arena(ax, [{"kind": "circle", "centre": (1.0, 1.0), "radius": 0.1}])
+
+
+# ----------------------------------------------------------------------------- readable alone
+
+
+def _texts(fig: Figure) -> dict[str, Any]:
+    """Every text a reader sees: the heading, panel titles, axis labels, legend entries
+    and legend titles."""
+    legends = [*fig.legends, *(ax.get_legend() for ax in fig.axes if ax.get_legend())]
+    return {
+        # wrapped to the figure's width: compared as one line
+        "heading": " ".join(fig._suptitle.get_text().split()) if fig._suptitle else "",
+        "titles": [ax.get_title() for ax in fig.axes if ax.get_visible()],
+        "xlabels": [ax.get_xlabel() for ax in fig.axes if ax.get_visible()],
+        "ylabels": [ax.get_ylabel() for ax in fig.axes if ax.get_visible()],
+        "legend": [t.get_text() for lg in legends for t in lg.get_texts()],
+        "legend_titles": [lg.get_title().get_text() for lg in legends],
+    }
+
+
+def _assert_nothing_covered(fig: Figure) -> None:
+    """No legend overlaps a panel, and the heading overlaps neither."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    panels = [ax.get_window_extent(renderer) for ax in fig.axes if ax.get_visible()]
+    boxes = [lg.get_window_extent(renderer) for lg in fig.legends]
+    if fig._suptitle is not None:
+        boxes.append(fig._suptitle.get_window_extent(renderer))
+    for box in boxes:
+        for panel in panels:
+            assert not box.overlaps(panel), (box, panel)
+
+
+def test_the_reinforcement_figure_names_its_run_the_hits_and_its_window(
+    sweep: pd.DataFrame,
+) -> None:
+    fig = plots.reinforcement_curves(sweep, window=20, title="collision, preset robust")
+    t = _texts(fig)
+    assert t["heading"].startswith("Reinforcement and hits over time: collision, preset robust")
+    assert "seeds 0-2" in t["heading"]
+    assert "actual R (the teacher's)" in t["legend"]
+    assert "internal R' (the predictor's)" in t["legend"]
+    assert any(e.startswith("hits per 100 steps") for e in t["legend"])
+    assert "25-75% of seeds" in t["legend"]
+    # the window and the statistics are the legend's title, outside the panels
+    assert t["legend_titles"] == [
+        "R, R': trailing mean of 20 steps, median of 3 seeds; hits: mean of 3 seeds"
+    ]
+    _assert_nothing_covered(fig)
+    assert "R per step\n(mean of last 20)" in t["ylabels"] and "hits per\n100 steps" in t["ylabels"]
+    assert set(t["xlabels"]) >= {"control step"}
+    assert not [text for ax in fig.axes for text in ax.texts]  # no notes inside a panel
+
+
+def test_the_reinforcement_figure_shows_hits_a_median_r_hides() -> None:
+    # two seeds never hit, one hits on every fifth step: the median R is flat, the hits are not
+    runs = []
+    for seed in range(3):
+        df = _run(seed)
+        df["hit"] = (np.arange(len(df)) % 5 == 0) if seed == 2 else False
+        df["reward"] = np.where(df["hit"], -1.0, 0.8)
+        runs.append(df)
+    fig = plots.reinforcement_curves(pd.concat(runs, ignore_index=True), window=50)
+    top, hits = fig.axes
+    r_median = top.get_lines()[0].get_ydata()
+    assert np.allclose(r_median[60:], 0.8)
+    per_100 = hits.get_lines()[0].get_ydata()
+    assert per_100[-1] == pytest.approx(20 / 3)  # 20 hits in the last 100, mean of 3 seeds
+
+
+def test_sweep_panels_are_titled_in_words() -> None:
+    data = pd.concat(
+        [
+            _run(0, variant="teacher.policy=policy1"),
+            _run(1, variant="teacher.policy=policy3b"),
+            _run(2, variant="network.alpha=0.2,car.speed=0.3"),
+        ]
+    )
+    for fig in (plots.reinforcement_curves(data), plots.action_frequencies(data)):
+        titles = _texts(fig)["titles"]
+        assert "teacher: policy 1" in titles and "teacher: policy 3B" in titles
+        assert "learning rate \u03b1 of W = 0.2; speed (m/s) = 0.3" in titles
+        assert not any("=policy" in t for t in titles)
+
+
+def test_variant_titles() -> None:
+    from rrl.plots._common import variant_title
+
+    assert variant_title("teacher.policy=exploration") == "teacher: exploration"
+    assert variant_title("arena.name=lab") == "arena: lab"
+    assert variant_title("base") == "as configured"
+    assert variant_title("`paper` preset") == "`paper` preset"  # the study's own labels
+
+
+def test_the_actions_figure_spells_out_the_six_actions(sweep: pd.DataFrame) -> None:
+    fig = plots.action_frequencies(sweep, window=50, title="collision, preset robust")
+    t = _texts(fig)
+    expected = [f"{n}: {d}" for n, d in zip(rrl.ACTIONS, rrl.ACTION_DESCRIPTIONS, strict=True)]
+    assert sorted(t["legend"]) == sorted(expected)
+    assert "LF: left forward" in t["legend"] and "RR: right reverse" in t["legend"]
+    assert t["heading"].startswith("Actions chosen over time: collision, preset robust")
+    assert "seeds 0-2" in t["heading"]
+    assert t["legend_titles"] == ["action (trailing 50 steps, mean of 3 seeds)"]
+    assert t["xlabels"] == ["control step"] and t["ylabels"] == ["share of the last 50 steps"]
+    _assert_nothing_covered(fig)
+
+
+def test_the_paths_figure_keys_every_mark(sweep: pd.DataFrame) -> None:
+    pillar = {"kind": "box", "center": [1.0, 3.0], "half_extents": [0.2, 0.2], "layer": "both"}
+    fig = plots.paths(sweep, [*ARENA, pillar], BOUNDS, seed=1, title="collision, preset robust")
+    t = _texts(fig)
+    for entry in (
+        "path",
+        "start of the steps",
+        "end of the steps",
+        "a reverse move (LR, SR, RR)",
+        "hit (bumper touching)",
+    ):
+        assert entry in t["legend"], entry
+    assert any(e.startswith("wall or full-height obstacle") for e in t["legend"])
+    assert any(e.startswith("low obstacle") for e in t["legend"])
+    assert any(e.startswith("overhang") for e in t["legend"])
+    assert not any("wall / full height" in e for e in t["legend"])
+    assert t["heading"] == (
+        "The car's path before and after learning: collision, preset robust, seed 1"
+    )
+    assert t["xlabels"] == ["x (m)", "x (m)"] and t["ylabels"][0] == "y (m)"
+    _assert_nothing_covered(fig)
+    assert t["titles"][0] == "A: first 100 steps, steps 0-99 (" + t["titles"][0].split("(")[1]
+
+
+def test_an_arena_of_walls_alone_says_wall(sweep: pd.DataFrame) -> None:
+    fig = plots.paths(sweep, ARENA[:4], BOUNDS)
+    legend = _texts(fig)["legend"]
+    assert "wall" in legend and not any(e.startswith("wall or") for e in legend)
+
+
+def test_reverse_moves_are_drawn_where_the_car_reversed() -> None:
+    from rrl.plots._motion import _reverse_segments
+
+    df = pd.DataFrame({"x": [0.0, 1.0, 2.0, 1.5], "y": 0.0, "action": [0, 1, 4, 3]})
+    segments = _reverse_segments(df)
+    assert [s[:, 0].tolist() for s in segments] == [[1.0, 2.0], [2.0, 1.5]]
+
+
+def test_the_activity_figure_names_its_axes(tmp_path: Path) -> None:
+    g = np.random.default_rng(0).random((50, 30))
+    fig = plots.activity_raster(g, title="collision, preset robust, seed 0")
+    t = _texts(fig)
+    assert t["heading"] == "Feature activity over time: collision, preset robust, seed 0"
+    assert t["xlabels"][0] == "control step"
+    assert t["ylabels"][0] == "feature detector (its place in the 1-D field)"
+    assert "activity G" in t["ylabels"]  # the colour bar
+
+
+def test_save_all_titles_every_figure_with_the_run(sweep: pd.DataFrame, tmp_path: Path) -> None:
+    from matplotlib.figure import Figure as Fig
+
+    drawn: list[Fig] = []
+    original = Fig.savefig
+
+    def keep(self: Fig, *args: Any, **kwargs: Any) -> None:
+        drawn.append(self)
+        original(self, *args, **kwargs)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Fig, "savefig", keep)
+        cfg = rrl.load_config("collision", seed=4)
+        plots.save_all(
+            sweep,
+            None,
+            ARENA,
+            BOUNDS,
+            tmp_path,
+            g_history=np.zeros((10, 5)),
+            title=plots.run_title(cfg),
+        )
+    assert plots.run_title(cfg) == "collision, preset robust, seed 4, arena room"
+    assert len(drawn) == 4
+    for fig in drawn:
+        assert "collision, preset robust, seed 4, arena room" in _texts(fig)["heading"]
+
+
+def test_study_figures_speak_in_words(tmp_path: Path) -> None:
+    from rrl.plots import study_figures
+
+    rows = [
+        {
+            "group": "sensitivity",
+            "experiment": "collision",
+            "axis": axis,
+            "value": v,
+            "preset": p,
+            "seed": s,
+            "final_hit": 0.01 * s,
+        }
+        for axis in ("network.mu", "car.speed")
+        for v in (0.1, 0.2)
+        for p in ("paper", "fast-predictor")
+        for s in range(3)
+    ]
+    fig = study_figures.sensitivity(
+        pd.DataFrame(rows), "collision", "final_hit", tmp_path / "s.png"
+    )
+    t = _texts(fig)
+    assert "predictor rate \u03bc" in t["xlabels"] and "speed (m/s)" in t["xlabels"]
+    assert "network.mu" not in " ".join(t["titles"] + t["xlabels"])
+    assert t["legend"] == ["`paper`", "`fast-predictor`"]
+    assert "IQM of 3 seeds" in t["legend_titles"][0]
+    assert t["heading"].startswith("Sensitivity, collision: hit rate over the last 200 steps")
+    table = pd.DataFrame(
+        [
+            {
+                "experiment": "collision",
+                "method": m,
+                "seed": s,
+                "final_hit": 0.1,
+                "final_reward": 0.5,
+            }
+            for m in ("rrl, paper", "random policy")
+            for s in range(3)
+        ]
+    )
+    fig = study_figures.methods(table, "collision", tmp_path / "m.png")
+    t = _texts(fig)
+    assert t["xlabels"] == ["share of steps with a hit", "reward per step"]
+    assert "IQM over 3 seeds" in t["heading"] and "95% bootstrap interval" in t["heading"]

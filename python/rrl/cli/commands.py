@@ -130,6 +130,7 @@ def _draw(r: Any, folder: Path, gif: bool = False) -> list[Path]:
         folder / "figures",
         g_history=r.g,
         gif=gif,
+        title=plots.run_title(r.config),
     )
     return list(written.values())
 
@@ -138,6 +139,19 @@ def _plot_run(path: Path, gif: bool = False) -> list[Path]:
     from ..runs import load
 
     return _draw(load(path), path, gif=gif)
+
+
+def _sweep_title(path: Path) -> str:
+    """``sweep <folder>: <experiment>, preset <name>`` from the first run's config."""
+    import json
+
+    for config in sorted(path.glob("*/*/config.json")):
+        try:
+            data = json.loads(config.read_text(encoding="utf-8"))
+            return f"sweep {path.name}: {data['name']}, preset {data['preset']}"
+        except (OSError, ValueError, KeyError):
+            continue
+    return f"sweep {path.name}"
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -155,9 +169,10 @@ def cmd_plot(args: argparse.Namespace) -> int:
         metrics = load_metrics(path, on_damaged=skip)
         out = Path(args.out or path / "figures")
         out.mkdir(parents=True, exist_ok=True)
-        fig_path = out / "reinforcement.png"
-        plots.reinforcement_curves(metrics, path=fig_path, title=path.name)
-        written = [fig_path]
+        title = _sweep_title(path)
+        written = [out / "reinforcement.png", out / "actions.png"]
+        plots.reinforcement_curves(metrics, path=written[0], title=title)
+        plots.action_frequencies(metrics, window=100, path=written[1], title=title)
     for w in written:
         print(f"wrote {w}")
     return 0

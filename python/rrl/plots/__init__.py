@@ -57,8 +57,24 @@ __all__ = [
     "input_names",
     "paths",
     "reinforcement_curves",
+    "run_title",
     "save_all",
 ]
+
+
+def run_title(config: Any) -> str:
+    """What a run is, for a figure's heading: ``collision, preset robust, seed 0, arena
+    room`` (the experiment's name, preset and seed, and its arena: a shipped name, a
+    file's stem, a family's draw ``maze-3`` or ``random arena 7``) from an
+    :class:`rrl.ExperimentConfig`."""
+    a = config.arena
+    if a.random_seed is not None:
+        where = f"random arena {a.random_seed}"
+    elif a.family is not None:
+        where = f"{a.family}-{a.seed}"
+    else:
+        where = Path(a.name).stem
+    return f"{config.name}, preset {config.preset}, seed {config.seed}, arena {where}"
 
 
 def save_all(
@@ -72,13 +88,16 @@ def save_all(
     gif: bool = False,
     window: int = 50,
     max_frames: int = 200,
+    title: str | None = None,
 ) -> dict[str, Path]:
     """Write every figure of a run (or sweep) into ``out_dir`` and return the files by key.
 
     ``reinforcement.png`` (Figures 6/7), ``paths.png`` (Figure 8, first run),
     ``actions.png``, ``activity.png`` (when ``g_history`` is given), ``features.md``
     (Figure 5, when ``state`` is given) and, with ``gif=True``, ``animation.gif`` of the
-    first run at most ``max_frames`` frames long. Keys are the file stems.
+    first run at most ``max_frames`` frames long. Keys are the file stems. ``title``
+    names the run in every figure's heading (:func:`run_title` of its config: the
+    experiment, preset, seed and arena).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -88,11 +107,11 @@ def save_all(
         written[Path(name).stem] = out / name
         return out / name
 
-    reinforcement_curves(metrics, window=window, path=keep("reinforcement.png"))
-    paths(metrics, arena, bounds, path=keep("paths.png"))
-    action_frequencies(metrics, window=max(window, 100), path=keep("actions.png"))
+    reinforcement_curves(metrics, window=window, path=keep("reinforcement.png"), title=title)
+    paths(metrics, arena, bounds, path=keep("paths.png"), title=title)
+    action_frequencies(metrics, window=max(window, 100), path=keep("actions.png"), title=title)
     if g_history is not None:
-        activity_raster(g_history, path=keep("activity.png"))
+        activity_raster(g_history, path=keep("activity.png"), title=title)
     if state is not None:
         keep("features.md").write_text(feature_table_markdown(feature_table(state)))
     if gif:

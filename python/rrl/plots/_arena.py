@@ -20,7 +20,12 @@ _LAYER_STYLE: dict[str, dict[str, Any]] = {
     "floor": {"facecolor": "0.6", "edgecolor": "0.3", "hatch": None, "linestyle": "-"},
     "tall": {"facecolor": "0.92", "edgecolor": "0.55", "hatch": "///", "linestyle": "--"},
 }
-_LAYER_LABEL = {"both": "wall / full height", "floor": "floor level", "tall": "tall only"}
+_LAYER_LABEL = {
+    "both": "wall or full-height obstacle (bumpers and every sonar meet it)",
+    "floor": "low obstacle (bumpers and low sonars meet it; the up sonar does not)",
+    "tall": "overhang, e.g. a table top (only the up sonar sees it; the car drives under)",
+}
+_WALLS_ONLY = "wall"
 
 
 def _arena(
@@ -118,16 +123,25 @@ def _draw_arena(ax: Axes, obstacles: Sequence[Mapping[str, Any]], bounds: Bounds
     ax.set_aspect("equal", adjustable="box")
 
 
-def _legend_handles(obstacles: Sequence[Mapping[str, Any]]) -> list[Any]:
-    """Legend entries for the path markers and the obstacle layers present."""
+def _legend_handles(
+    obstacles: Sequence[Mapping[str, Any]], markers: Sequence[Any] = ()
+) -> list[Any]:
+    """Legend entries for the path, ``markers`` (the figure's own: start, end, ...), the
+    hits and the obstacle layers present; an arena of walls alone says ``wall``."""
     handles: list[Any] = [
         Line2D([], [], color=_ACTUAL_COLOUR, lw=1.1, label="path"),
-        Line2D([], [], ls="", marker="x", color=_HIT_COLOUR, mew=2, label="hit"),
+        *markers,
+        Line2D([], [], ls="", marker="x", color=_HIT_COLOUR, mew=2, label="hit (bumper touching)"),
     ]
-    layers = {str(o.get("layer", "both")) for o in obstacles if o.get("kind", o.get("shape"))}
+    kinds = [(str(o.get("layer", "both")), o.get("kind", o.get("shape"))) for o in obstacles]
+    layers = {layer for layer, kind in kinds if kind}
+    walls_only = all(kind == "segment" for layer, kind in kinds if layer == "both")
     for layer in ("both", "floor", "tall"):
         if layer in layers:
             style = _LAYER_STYLE[layer]
+            if walls_only and layer == "both":
+                handles.append(Line2D([], [], color=style["edgecolor"], lw=2.5, label=_WALLS_ONLY))
+                continue
             handles.append(
                 Patch(
                     facecolor=style["facecolor"],

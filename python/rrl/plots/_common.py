@@ -117,3 +117,105 @@ def _bool_column(df: pd.DataFrame, column: str) -> npt.NDArray[np.bool_]:
         return np.zeros(len(df), dtype=bool)
     touching: npt.NDArray[np.bool_] = df[column].eq(True).to_numpy(dtype=bool)
     return touching
+
+
+PARAMETER_WORDS: dict[str, str] = {
+    "network.n_features": "feature detectors",
+    "network.alpha": "learning rate \u03b1 of W",
+    "network.alpha_out": "learning rate \u03b1' of W'",
+    "network.gamma": "neighbour activity \u03b3",
+    "network.noise_a": "action noise",
+    "network.noise_f": "feature noise",
+    "network.tau": "eligibility time \u03c4 (steps)",
+    "network.tau_out": "eligibility time \u03c4' (steps)",
+    "network.lambda_": "discount \u03bb",
+    "network.mu": "predictor rate \u03bc",
+    "network.upsilon": "predictor trace decay \u03c5",
+    "network.accum_rate": "solidification rate",
+    "network.direct_punishment": "direct punishment \u03b2",
+    "car.speed": "speed (m/s)",
+    "car.steering_deg": "steering angle (\u00b0)",
+    "car.sonar_cone_deg": "sonar cone (\u00b0)",
+    "car.sonar_noise": "sonar noise (m)",
+    "car.d_max": "sonar range (m)",
+    "car.units_per_sonar": "units per sonar",
+    "room.scale": "room size (\u00d7 the paper's 6 m \u00d7 4 m)",
+    "arena.name": "arena",
+    "arena.family": "arena family",
+    "arena.seed": "arena seed",
+    "teacher.policy": "teacher",
+    "preset": "preset",
+    "steps": "steps",
+}
+"""Config fields in words, for panel titles and axes (``network.mu``: ``predictor rate mu``)."""
+
+
+def parameter_words(key: str) -> str:
+    """A config field in words: :data:`PARAMETER_WORDS`, else ``section field`` with the
+    underscores spaced (``car.sonar_dropout``: ``car: sonar dropout``)."""
+    if key in PARAMETER_WORDS:
+        return PARAMETER_WORDS[key]
+    section, _, field = key.partition(".")
+    return f"{section}: {field.replace('_', ' ')}" if field else section.replace("_", " ")
+
+
+def _policy_words(value: str) -> str:
+    name = str(value).lower()
+    if name.startswith("policy"):
+        return f"policy {name.removeprefix('policy').upper()}"
+    return str(value)
+
+
+def variant_title(label: str) -> str:
+    """A sweep's grid point in words: ``teacher.policy=policy1`` is ``teacher: policy 1``,
+    ``network.alpha=0.2,car.speed=0.3`` is ``learning rate alpha of W = 0.2;
+    speed (m/s) = 0.3``.
+    A label that is not ``key=value`` pairs (the study's own) is kept; ``base`` (no grid)
+    is ``as configured``."""
+    if label == "base":
+        return "as configured"
+    pairs = [part.partition("=") for part in label.split(",")]
+    if any(not eq or ("." not in key and key not in PARAMETER_WORDS) for key, eq, _ in pairs):
+        return label
+    words = []
+    for key, _, value in pairs:
+        if key == "teacher.policy":
+            words.append(f"teacher: {_policy_words(value)}")
+        elif key in ("arena.name", "arena.family", "preset"):
+            words.append(f"{parameter_words(key)}: {value}")
+        else:
+            words.append(f"{parameter_words(key)} = {value}")
+    return "; ".join(words)
+
+
+def seeds_words(metrics: pd.DataFrame) -> str:
+    """``seed 3``, ``seeds 0-19`` or ``seeds 0-2, 20-59`` for the runs in ``metrics``
+    (``""`` when it has no ``seed`` column)."""
+    if "seed" not in metrics:
+        return ""
+    try:
+        seeds = sorted({int(s) for s in metrics["seed"].unique()})
+    except (TypeError, ValueError):
+        return f"{metrics['seed'].nunique()} runs"
+    if len(seeds) == 1:
+        return f"seed {seeds[0]}"
+    spans: list[list[int]] = []
+    for s in seeds:
+        if spans and s == spans[-1][1] + 1:
+            spans[-1][1] = s
+        else:
+            spans.append([s, s])
+    return "seeds " + ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in spans)
+
+
+def action_key() -> str:
+    """The six actions spelled out once: ``LF left forward, SF straight forward, ...``."""
+    return ", ".join(f"{n} {d.lower()}" for n, d in zip(ACTION_NAMES, ACTION_LABELS, strict=True))
+
+
+def _heading(fig: Figure, text: str, fontsize: float = 11.0) -> None:
+    """``text`` as the figure's title, wrapped to the figure's width (never cut off)."""
+    import textwrap
+
+    chars = max(int(fig.get_figwidth() * 72 / (0.55 * fontsize)), 30)
+    fig.suptitle("\n".join(textwrap.wrap(text, chars)), fontsize=fontsize)

@@ -12,6 +12,7 @@ from matplotlib.animation import PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from ._arena import _arena, _draw_arena, _legend_handles, _rectangle
@@ -25,11 +26,15 @@ from ._common import (
     _bool_column,
     _figure,
     _finish,
+    _heading,
     _hits,
     _one_run,
     _require,
+    seeds_words,
 )
 
+_START_COLOUR = "#2ca02c"
+_REVERSE_COLOUR = "#ff7f0e"
 _CAR_LENGTH = 0.45  # m, the rectangle drawn for the car in the animation
 _CAR_WIDTH = 0.25  # m
 
@@ -50,35 +55,71 @@ def paths(
 
     Two panels: the (x, y) path during the ``first`` and the ``last`` steps of one run
     (``seed``/``variant``, default the first run logged), with hits as red crosses,
-    the start as a circle and the end as a square. The line breaks where ``episode``
+    the moves driven in reverse in orange, the start as a green circle and the end as a
+    dark square, each in the legend. The line breaks where ``episode``
     changes (the car was put back at a start). Obstacles are drawn by layer: walls and
     full-height ones dark, floor-level ones gray, tall-only ones (seen by the up sonar
-    only) light and hatched. ``bounds`` defaults to the arena's, else the path's extent.
+    only) light and hatched; an arena of walls alone says ``wall``. ``bounds`` defaults
+    to the arena's, else the path's extent. ``title`` names the run (experiment,
+    preset); the seed is added from the metrics.
     """
     run = _one_run(metrics, seed, variant)
     _require(run, ("x", "y"))
     obstacles, bounds = _arena(arena, bounds, run)
     behaviour = _behaviour(run, arena)
-    fig = _figure(10.5, 4.6, ncols=2, sharex=True, sharey=True)
+    (x0, y0), (x1, y1) = bounds
+    aspect = min(max((y1 - y0) / max(x1 - x0, 0.1), 0.3), 2.0)
+    fig = _figure(10.5, 4.9 * aspect + 2.3, ncols=2, sharex=True, sharey=True)
     parts = [("A", "first", run.head(first)), ("B", "last", run.tail(last))]
+    reversing = "action" in run
     for ax, (letter, which, part) in zip(fig.axes, parts, strict=True):
         _draw_arena(ax, obstacles, bounds)
         xs, ys = _broken_path(part)
         ax.plot(xs, ys, color=_ACTUAL_COLOUR, lw=1.1)
+        if reversing:
+            ax.add_collection(
+                LineCollection(_reverse_segments(part), colors=_REVERSE_COLOUR, lw=1.6, zorder=3)
+            )
         if len(part):
-            ax.plot(part["x"].iloc[0], part["y"].iloc[0], "o", color="#2ca02c", ms=6)
+            ax.plot(part["x"].iloc[0], part["y"].iloc[0], "o", color=_START_COLOUR, ms=6)
             ax.plot(part["x"].iloc[-1], part["y"].iloc[-1], "s", color=_ACTUAL_COLOUR, ms=5)
         hits = part[_hits(part)]
         ax.plot(hits["x"], hits["y"], "x", color=_HIT_COLOUR, ms=7, mew=2)
-        head = f"{letter}: {which} {len(part)} steps ({len(hits)} hits)"
+        span = ""
+        if len(part) and "step" in part:
+            span = f", steps {int(part['step'].iloc[0])}-{int(part['step'].iloc[-1])}"
+        head = f"{letter}: {which} {len(part)} steps{span} ({len(hits)} hits)"
         ax.set_title(head + (behaviour if letter == "B" else ""), fontsize=10)
         ax.set_xlabel("x (m)")
     fig.axes[0].set_ylabel("y (m)")
-    handles = _legend_handles(obstacles)
-    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
-    if title:
-        fig.suptitle(title)
+    markers = [
+        Line2D([], [], ls="", marker="o", color=_START_COLOUR, ms=6, label="start of the steps"),
+        Line2D([], [], ls="", marker="s", color=_ACTUAL_COLOUR, ms=5, label="end of the steps"),
+    ]
+    if reversing:
+        markers.append(
+            Line2D([], [], color=_REVERSE_COLOUR, lw=1.6, label="a reverse move (LR, SR, RR)")
+        )
+    handles = _legend_handles(obstacles, markers)
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3), fontsize=8)
+    names = seeds_words(run)
+    heading = "The car's path before and after learning"
+    _heading(
+        fig, heading + (f": {', '.join(p for p in (title, names) if p)}" if title or names else "")
+    )
     return _finish(fig, path)
+
+
+def _reverse_segments(part: pd.DataFrame) -> list[FloatArray]:
+    """The stretch of path each reverse move (actions 3-5) drove: from the position
+    before the step to the one after it, within an episode."""
+    xy = part[["x", "y"]].to_numpy(dtype=np.float64)
+    if len(xy) < 2:
+        return []
+    back = part["action"].to_numpy()[1:] >= 3
+    if "episode" in part:
+        back &= np.diff(part["episode"].to_numpy()) == 0
+    return [np.stack([xy[i], xy[i + 1]]) for i in np.flatnonzero(back)]
 
 
 def animate(

@@ -17,6 +17,14 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..analysis import iqm_ci
+from ._common import parameter_words
+
+MEASURE_WORDS = {
+    "final_hit": "hit rate over the last 200 steps",
+    "final_reward": "reward per step over the last 200 steps",
+    "last100_reward": "reward per step over the last 100 steps",
+}
+"""The study's measures in words, for axes and titles."""
 
 _DPI = 72
 _PRESET_COLOURS = {"paper": "#1f4e79", "fast-predictor": "#c0504d"}
@@ -39,16 +47,39 @@ def sensitivity(measures: pd.DataFrame, experiment: str, column: str, path: Path
             stats = np.array([iqm_ci(sub.loc[sub["value"] == x, column]) for x in xs])
             if len(stats) == 0:
                 continue
-            ax.plot(xs, stats[:, 0], "o-", color=colour, ms=3, lw=1.2, label=preset)
+            ax.plot(xs, stats[:, 0], "o-", color=colour, ms=3, lw=1.2, label=f"`{preset}`")
             ax.fill_between(xs, stats[:, 1], stats[:, 2], color=colour, alpha=0.15, lw=0)
-        ax.set_title(axis, fontsize=8)
+        ax.set_xlabel(parameter_words(axis), fontsize=8)
         ax.tick_params(labelsize=7)
     for ax in list(grid.flat)[len(axes) :]:
         ax.set_visible(False)
-    grid.flat[0].legend(fontsize=7)
-    fig.suptitle(f"{experiment}: IQM of {column} over seeds (95% CI)", fontsize=9)
+    for row in grid:
+        row[0].set_ylabel(_short(column), fontsize=7)
+    n_seeds = d["seed"].nunique() if "seed" in d else 0
+    seeds = f" of {n_seeds} seeds" if n_seeds else " over seeds"
+    fig.legend(
+        *grid.flat[0].get_legend_handles_labels(),
+        loc="outside lower center",
+        ncols=2,
+        fontsize=7,
+        title=f"preset (line: IQM{seeds}; band: 95% bootstrap interval)",
+        title_fontsize=7,
+        frameon=False,
+    )
+    what = MEASURE_WORDS.get(column, column)
+    fig.suptitle(
+        f"Sensitivity, {experiment}: {what} against one parameter at a time "
+        "(the others at the preset's values)",
+        fontsize=9,
+    )
     fig.savefig(os.fspath(path), dpi=_DPI)
     return fig
+
+
+def _short(column: str) -> str:
+    return {"final_hit": "hit rate,\nlast 200", "last100_reward": "reward per step,\nlast 100"}.get(
+        column, column
+    )
 
 
 def methods(table: pd.DataFrame, experiment: str, path: Path) -> Figure:
@@ -62,16 +93,23 @@ def methods(table: pd.DataFrame, experiment: str, path: Path) -> Figure:
     for ax, column, label in zip(
         axes,
         ("final_hit", "final_reward"),
-        ("hit rate, last 200 steps", "reward, last 200 steps"),
+        ("share of steps with a hit", "reward per step"),
         strict=True,
     ):
         stats = np.array([iqm_ci(d.loc[d["method"] == n, column]) for n in names])
         err = np.abs(stats[:, 1:].T - stats[:, 0])
         ax.barh(y, stats[:, 0], xerr=err, color="#7f9fbf", ecolor="#333333", capsize=2)
-        ax.set_title(label, fontsize=9)
+        ax.set_title(MEASURE_WORDS[column], fontsize=9)
+        ax.set_xlabel(label, fontsize=8)
         ax.tick_params(labelsize=7)
     axes[0].set_yticks(y, names)
     axes[0].invert_yaxis()
-    fig.suptitle(f"{experiment}: IQM over seeds (95% CI)", fontsize=9)
+    n_seeds = d["seed"].nunique() if "seed" in d else 0
+    seeds = f"{n_seeds} seeds" if n_seeds else "seeds"
+    fig.suptitle(
+        f"Methods compared, {experiment}: bar, the IQM over {seeds}; whisker, its 95% "
+        "bootstrap interval",
+        fontsize=9,
+    )
     fig.savefig(os.fspath(path), dpi=_DPI)
     return fig

@@ -59,10 +59,14 @@ def reproduce(
     collision = {v.key: v.label for v in vs if v.experiment == "collision"}
     exploration = {v.key: v.label for v in vs if v.experiment == "exploration"}
     plots.reinforcement_curves(
-        _metrics(frame, collision), path=figs / "policies.png", title="Experiment 1: policies"
+        _metrics(frame, collision),
+        path=figs / "policies.png",
+        title=f"Experiment 1 (collision avoidance) under each policy, preset {preset}",
     )
     plots.reinforcement_curves(
-        _metrics(frame, exploration), path=figs / "exploration.png", title="Experiment 2"
+        _metrics(frame, exploration),
+        path=figs / "exploration.png",
+        title=f"Experiment 2 (exploration), preset {preset}",
     )
     first = {
         exp: Path(str(frame.loc[frame["variant"] == key, "path"].iloc[0]))
@@ -74,7 +78,14 @@ def reproduce(
     arena = _rrl.Arena.load("room")
     for exp, run_dir in first.items():
         m0 = pd.read_parquet(run_dir / "metrics.parquet")
-        plots.paths(m0, arena, arena.bounds, path=figs / f"{exp}_paths.png")
+        what = "collision, policy 3B" if exp == "collision" else "exploration"
+        plots.paths(
+            m0.assign(seed=0),
+            arena,
+            arena.bounds,
+            path=figs / f"{exp}_paths.png",
+            title=f"{what}, preset {preset}, arena room",
+        )
     net = _rrl.Network.load(first["collision"] / "network.rrl")
     features = plots.feature_table_markdown(plots.feature_table(net.state()))
 

@@ -115,6 +115,11 @@ def _run_dirs(frame: pd.DataFrame, vs: list[design.Variant], exp: str, preset: s
     return [Path(str(p)) for p in frame.loc[frame["variant"] == key, "path"]]
 
 
+def _seed(run_dir: Path) -> int:
+    """The seed of a study run folder (``.../seed-3``)."""
+    return int(run_dir.name.removeprefix("seed-"))
+
+
 def _figures(
     m: pd.DataFrame, mm: pd.DataFrame, frame: pd.DataFrame, vs: list[design.Variant], figs: Path
 ) -> dict[str, str]:
@@ -124,18 +129,23 @@ def _figures(
         for p in design.PRESET_NAMES:
             for d in _run_dirs(frame, vs, exp, p):
                 metrics = pd.read_parquet(
-                    d / "metrics.parquet", columns=["step", "reward", "r_internal"]
+                    d / "metrics.parquet", columns=["step", "reward", "r_internal", "hit"]
                 )
-                parts.append(metrics.assign(variant=f"`{p}` preset", seed=d.name))
+                parts.append(metrics.assign(variant=f"`{p}` preset", seed=_seed(d)))
         tuned = [v for v in vs if v.group == "tuned" and v.experiment == exp]
         for v in tuned:
             for d in (Path(str(p)) for p in frame.loc[frame["variant"] == v.key, "path"]):
                 metrics = pd.read_parquet(
-                    d / "metrics.parquet", columns=["step", "reward", "r_internal"]
+                    d / "metrics.parquet", columns=["step", "reward", "r_internal", "hit"]
                 )
-                parts.append(metrics.assign(variant="tuned geometry (held-out seeds)", seed=d.name))
+                parts.append(
+                    metrics.assign(variant="tuned geometry (held-out seeds)", seed=_seed(d))
+                )
         name = f"curves_{exp}.png"
-        plots.reinforcement_curves(pd.concat(parts), path=figs / name, title=f"{exp}: R and R'")
+        number = 1 if exp == "collision" else 2
+        plots.reinforcement_curves(
+            pd.concat(parts), path=figs / name, title=f"Experiment {number} ({exp}), room"
+        )
         out[f"curves_{exp}"] = name
         col = "final_hit" if exp == "collision" else "last100_reward"
         study_plots.sensitivity(m, exp, col, figs / f"sensitivity_{exp}.png")
