@@ -142,7 +142,7 @@ def sim_demo(
                 f"{int(part['hit'].sum()):5d}"
             )
         print(f"{start:5d}-{start + block - 1:5d}  {cells[0]}   {cells[1]}")
-    print(LOOK_FOR)
+    print(LOOK_FOR.format(figures=(out or Path("runs/demo")) / "figures"))
 
     def figures(folder: Path) -> None:
         try:
@@ -179,5 +179,5 @@ LOOK_FOR = """What to look for:
   figure shows which, with the coverage of the floor and the rocking index (the share of
   the last 200 steps spent undoing the previous move). `rrl run exploration` rewards
   straight runs instead.
-runs/demo/figures/ has the curves, the car's paths (first and last 100 steps) and the
-learned feature detectors."""
+{figures} has the curves with the hits, the car's paths (first and last 100
+steps), the actions chosen and the learned feature detectors."""
