@@ -232,6 +232,8 @@ def test_run_and_sweep_help_list_what_ships(cmd: str) -> None:
     for name in rrl.Teacher.names():
         assert name in text, name
     assert "Experiment 1 of the paper" in text and "robust (default)" in text
+    for reference in ("(B.5)", "docs/RESULTS.md,", "rrl.PRESETS", "MODEL.md"):
+        assert reference not in text, reference
 
 
 def _help(cmd: str) -> str:

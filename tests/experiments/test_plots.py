@@ -564,3 +564,24 @@ def test_study_figures_speak_in_words(tmp_path: Path) -> None:
     t = _texts(fig)
     assert t["xlabels"] == ["share of steps with a hit", "reward per step"]
     assert "IQM over 3 seeds" in t["heading"] and "95% bootstrap interval" in t["heading"]
+
+
+def test_the_animation_names_its_run_and_keys_the_car(
+    sweep: pd.DataFrame, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from matplotlib.figure import Figure as Fig
+
+    made: list[Fig] = []
+    original = Fig.text
+
+    def text(self: Fig, *args: Any, **kwargs: Any) -> Any:
+        made.append(self)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Fig, "text", text)
+    plots.animate(sweep, ARENA, BOUNDS, tmp_path / "a.gif", every=100, title="collision", seed=1)
+    words = [t.get_text() for t in made[0].texts]
+    assert words[0] == "The car learning: collision, seed 1"
+    assert words[1].startswith("yellow: the car") and "red: a hit" in words[1]
+    title = made[0].axes[0].get_title()
+    assert any(f"({d})" in title for d in rrl.ACTION_DESCRIPTIONS)  # the action spelled out

@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import textwrap
 
 from .. import __version__
@@ -24,8 +25,13 @@ EPILOG = """examples:
 WIDTH = 88
 
 
+_REFERENCE = re.compile(r"\s*\((?:[A-E]\.\d+|eq\. [^)]*|docs/[^)]*|rrl\.[^)]*)\)")
+"""A parenthesised pointer into the paper or the code (``(B.5)``, ``(docs/RESULTS.md,
+...)``): left out of the help, which must read without them."""
+
+
 def _first_sentence(text: str) -> str:
-    flat = " ".join(text.split())
+    flat = _REFERENCE.sub("", " ".join(text.split()))
     end = flat.find(". ")
     return flat if end < 0 else flat[: end + 1]
 

@@ -117,5 +117,5 @@ def save_all(
     if gif:
         n_rows = len(_one_run(metrics, None, None))
         every = max(1, -(-n_rows // max(max_frames, 1)))
-        animate(metrics, arena, bounds, keep("animation.gif"), every=every)
+        animate(metrics, arena, bounds, keep("animation.gif"), every=every, title=title)
     return written

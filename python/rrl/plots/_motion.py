@@ -19,6 +19,7 @@ from ._arena import _arena, _draw_arena, _legend_handles, _rectangle
 from ._common import (
     _ACTUAL_COLOUR,
     _HIT_COLOUR,
+    ACTION_LABELS,
     ACTION_NAMES,
     Bounds,
     FloatArray,
@@ -136,6 +137,7 @@ def animate(
     start: int = 0,
     stop: int | None = None,
     dpi: int = 80,
+    title: str | None = None,
 ) -> Path:
     """An animated GIF of one run: the car moving in its arena (a moving Figure 8).
 
@@ -154,9 +156,26 @@ def animate(
     obstacles, bounds = _arena(arena, bounds, run)
     (x0, y0), (x1, y1) = bounds
     height = 5.0 * max(y1 - y0, 0.1) / max(x1 - x0, 0.1)
-    fig = Figure(figsize=(5.0, min(max(height, 2.5), 8.0) + 0.4))
+    fig_height = min(max(height, 2.5), 8.0) + 0.8
+    fig = Figure(figsize=(5.0, fig_height))
     FigureCanvasAgg(fig)
-    ax = fig.add_axes((0.04, 0.02, 0.92, 0.88))
+    top = 0.45 / fig_height  # the heading and its key; the step line goes under them
+    ax = fig.add_axes((0.04, 0.02, 0.92, 0.95 - top - 0.3 / fig_height))
+    ax.set_anchor("N")  # under the heading, whatever the arena's shape
+    seeds = seeds_words(run)
+    heading = "The car learning" + (
+        f": {', '.join(p for p in (title, seeds) if p)}" if title or seeds else ""
+    )
+    fig.text(0.5, 0.995, heading, ha="center", va="top", fontsize=8)
+    fig.text(
+        0.5,
+        0.995 - 0.2 / fig_height,
+        "yellow: the car, its front edge black (red on contact); red: a hit; line: the last steps",
+        ha="center",
+        va="top",
+        fontsize=7,
+        color="0.3",
+    )
     _draw_arena(ax, obstacles, bounds)
     ax.set_xticks([])
     ax.set_yticks([])
@@ -197,7 +216,10 @@ def animate(
             front_edge.set_color(_HIT_COLOUR if front[i] else "black")
             rear_edge.set_data(corners[[2, 3], 0], corners[[2, 3], 1])
             rear_edge.set_color(_HIT_COLOUR if rear[i] else "0.4")
-            act = f"  {ACTION_NAMES[int(actions[i])]}" if actions is not None else ""
+            act = ""
+            if actions is not None:
+                a = int(actions[i])
+                act = f"  {ACTION_NAMES[a]} ({ACTION_LABELS[a]})"
             label.set_text(f"step {int(steps[i]):>5}{act}{'  HIT' if hit[i] else ''}")
             writer.grab_frame()
     return Path(path)
