@@ -18,6 +18,7 @@ __all__ = [
     "InvalidInput",
     "InvalidRun",
     "InvalidState",
+    "MissingArenaFile",
     "MissingDependency",
     "MissingFile",
     "NumericalError",
@@ -33,9 +34,22 @@ class RrlError(Exception):
     """Base class of every rrl error."""
 
 
-class InvalidConfig(RrlError, ValueError):
+class _Reworded(RrlError):
+    """An error whose message, when it names an unknown name, gets the closest known
+    one (:func:`rrl.suggest.reworded`), whichever layer raised it: Python or Rust."""
+
+    def __init__(self, *args: object) -> None:
+        if len(args) == 1 and isinstance(args[0], str):
+            from .suggest import reworded
+
+            args = (reworded(args[0])[0],)
+        super().__init__(*args)
+
+
+class InvalidConfig(_Reworded, ValueError):
     """A configuration parameter is unknown, of the wrong type, or out of range.
-    The message names the parameter and what it must satisfy."""
+    The message names the parameter and what it must satisfy; a misspelt name comes
+    with the closest valid one."""
 
 
 class TooLarge(InvalidConfig, MemoryError):
@@ -65,9 +79,19 @@ class CheckpointError(RrlError, ValueError):
     """A checkpoint file is truncated, corrupted, of another version or size."""
 
 
-class InvalidArena(RrlError, ValueError):
+class InvalidArena(_Reworded, ValueError):
     """An arena file or name that cannot be loaded: a TOML syntax error (the message
-    carries the line and column), a missing or bad field (named), or an unknown name."""
+    carries the line and column), a missing or bad field (named), an unknown name (with
+    the closest shipped one), or a path that does not exist (:class:`MissingArenaFile`)."""
+
+    def __new__(cls, *args: object) -> InvalidArena:
+        if cls is InvalidArena and len(args) == 1 and isinstance(args[0], str):
+            from .suggest import reworded
+
+            if reworded(args[0])[1]:
+                cls = MissingArenaFile
+        base = OSError if issubclass(cls, OSError) else ValueError
+        return base.__new__(cls, *args)
 
 
 class InvalidAction(RrlError, ValueError):
@@ -90,7 +114,7 @@ class FileError(RrlError, OSError):
         # FileNotFoundError whichever layer raised it.
         if cls is FileError and len(args) == 1 and _names_a_missing_file(str(args[0])):
             cls = MissingFile
-        return super().__new__(cls, *args)
+        return OSError.__new__(cls, *args)
 
 
 class MissingFile(FileError, FileNotFoundError):
@@ -108,6 +132,12 @@ _MISSING_MARKS = ("(os error 2)", "entity not found", "no such file or directory
 def _names_a_missing_file(message: str) -> bool:
     lowered = message.lower()
     return any(mark in lowered for mark in _MISSING_MARKS)
+
+
+class MissingArenaFile(InvalidArena, MissingFile):
+    """An arena path that does not exist (``no arena file `...```): an
+    :class:`InvalidArena`, as every arena that cannot be loaded, and a
+    :class:`MissingFile` (``FileNotFoundError``)."""
 
 
 class MissingDependency(RrlError, ImportError):

@@ -3,7 +3,10 @@ name (``difflib``), and every known one.
 
 Config fields (``--set`` keys and keys inside experiment TOML files), presets,
 teachers, arenas, arena families and the env's keywords are all refused with
-:func:`unknown`, so that each message reads the same:
+:func:`unknown`, so that each message reads the same. What the Rust bindings refuse
+themselves (``rrl.Network(alhpa=...)``, ``rrl.World("rooom")``, ``rrl.Teacher.load``)
+is reworded by :func:`reworded` when :class:`rrl.InvalidConfig` or
+:class:`rrl.InvalidArena` is made, so it gets the same suggestion:
 
 >>> from rrl.suggest import unknown
 >>> unknown("keyword", "teachr", ["arena", "teacher", "speed"])
@@ -16,11 +19,12 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from .errors import InvalidArena, InvalidConfig, MissingFile
+from .errors import InvalidArena, InvalidConfig, MissingArenaFile, MissingFile
 
 __all__ = [
     "check_arena",
@@ -28,6 +32,7 @@ __all__ = [
     "check_teacher",
     "closest",
     "did_you_mean",
+    "reworded",
     "unknown",
 ]
 
@@ -82,8 +87,8 @@ def check_keywords(given: Iterable[str], own: Iterable[str], what: str = "keywor
 
 def check_arena(spec: Any) -> Any:
     """``spec`` unchanged when it can name an arena: an ``rrl.Arena``, a shipped name or
-    an existing file. A path that does not exist raises :class:`rrl.MissingFile` (``no
-    arena file `...```), any other name :class:`rrl.InvalidArena` with the closest
+    an existing file. A path that does not exist raises :class:`rrl.MissingArenaFile`
+    (``no arena file `...```), any other name :class:`rrl.InvalidArena` with the closest
     shipped name."""
     from ._rrl import Arena
 
@@ -94,7 +99,7 @@ def check_arena(spec: Any) -> Any:
     if Path(spec).exists():
         return spec
     if _looks_like_path(spec):
-        raise MissingFile(f"no arena file `{os.fspath(spec)}`")
+        raise MissingArenaFile(f"no arena file `{os.fspath(spec)}`")
     names = Arena.names()
     raise InvalidArena(
         unknown("arena", os.fspath(spec), names, known_label="shipped arenas")
@@ -125,3 +130,30 @@ def check_teacher(spec: Any, aliases: Iterable[str] = ()) -> Any:
     if _looks_like_path(spec):
         raise MissingFile(f"no teacher file `{os.fspath(spec)}`")
     raise InvalidConfig(unknown("teacher", os.fspath(spec), Teacher.names()))
+
+
+# The Rust bindings word an unknown name themselves (the car's keywords, the network's
+# parameters, a shipped teacher or arena); their messages are reworded here, when the
+# exception is made, so that they read as the rest and carry the suggestion.
+_RUST_LISTS = re.compile(r"unknown (keyword|parameter) `([^`]+)`; expected one of: (.+)$")
+_RUST_KNOWN = re.compile(r"unknown (teacher|arena|arena family) `([^`]+)` \(known: ([^)]+)\)$")
+_RUST_ARENA = re.compile(r"no shipped arena named `([^`]+)` \(known: ([^)]+)\) and no such file$")
+
+
+def reworded(message: str) -> tuple[str, bool]:
+    """``message`` of an unknown name with the closest known one added (and an arena
+    path that does not exist said as ``no arena file `...```), and whether it names a
+    missing file. Any other message is returned as it is."""
+    if "did you mean" in message:
+        return message, False
+    if m := _RUST_ARENA.search(message):
+        head, name, known = message[: m.start()], m.group(1), m.group(2).split(", ")
+        if _looks_like_path(name):
+            return f"{head}no arena file `{name}`", True
+        text = unknown("arena", name, known, known_label="shipped arenas")
+        return f"{head}{text}; or give the path of an arena TOML file", False
+    for pattern in (_RUST_LISTS, _RUST_KNOWN):
+        if m := pattern.search(message):
+            what, name, known = m.group(1), m.group(2), m.group(3).split(", ")
+            return message[: m.start()] + unknown(what, name, known), False
+    return message, False

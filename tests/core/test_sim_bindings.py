@@ -74,8 +74,12 @@ def test_missing_and_unknown_arenas() -> None:
         rrl.Arena.from_file("/nope.toml")
     with pytest.raises(rrl.InvalidArena, match="known: room, lab, corridor, clutter"):
         rrl.Arena.builtin("nope")
-    with pytest.raises(rrl.InvalidArena, match="no shipped arena named `nope`"):
+    with pytest.raises(rrl.InvalidArena, match="unknown arena `nope`; shipped arenas: room"):
         rrl.World("nope")
+    with pytest.raises(rrl.InvalidArena, match=r"unknown arena `rom`; did you mean `room`\?"):
+        rrl.World("rom")
+    with pytest.raises(rrl.MissingArenaFile, match=r"^no arena file `/no/such\.toml`$"):
+        rrl.World("/no/such.toml")
     with pytest.raises(rrl.InvalidArena, match="got int"):
         rrl.World(3)  # type: ignore[arg-type]
 

@@ -154,7 +154,7 @@ def test_keywords_reach_the_world() -> None:
         ({"teacher": "policy9"}, rrl.InvalidConfig, "unknown teacher `policy9`"),
         ({"arena": "nowhere"}, rrl.InvalidArena, "unknown arena `nowhere`; shipped arenas: room"),
         ({"arena": "rooom"}, rrl.InvalidArena, "unknown arena `rooom`; did you mean `room`?"),
-        ({"arena": "/no/such/room.toml"}, rrl.MissingFile, "no arena file `/no/such/room.toml`"),
+        ({"arena": "/no/such/room.toml"}, rrl.MissingArenaFile, "no arena file `/no/such/room"),
         ({"teacher": "polcy1"}, rrl.InvalidConfig, "did you mean `policy1`?"),
         ({"teacher": "/no/rules.toml"}, rrl.MissingFile, "no teacher file `/no/rules.toml`"),
         (

@@ -78,6 +78,33 @@ def test_the_cli_prints_the_suggestion(capsys: pytest.CaptureFixture[str]) -> No
     assert "did you mean `paper`?" in capsys.readouterr().err
 
 
+def test_the_rust_bindings_messages_get_the_suggestion_too() -> None:
+    # Raised by rrl._rrl, reworded where the exception is made (rrl.errors)
+    with pytest.raises(
+        rrl.InvalidConfig, match=r"unknown parameter `alhpa`; did you mean `alpha`\?"
+    ):
+        rrl.Network(alhpa=0.1)  # type: ignore[call-arg]
+    with pytest.raises(rrl.InvalidConfig, match=r"unknown keyword `sped`; did you mean `speed`\?"):
+        rrl.World("room", 0, sped=0.3)
+    with pytest.raises(rrl.InvalidConfig, match=r"did you mean `policy3b`\? \(known: policy1"):
+        rrl.Teacher.load("polcy3b")
+    with pytest.raises(rrl.InvalidArena, match=r"did you mean `lab`\? \(known: room, lab"):
+        rrl.Arena.builtin("lba")
+    with pytest.raises(rrl.InvalidArena, match=r"family `maz`; did you mean `maze`\?"):
+        rrl.arenas.family("maz", 1)
+    with pytest.raises(FileNotFoundError, match=r"no arena file `/no/arena\.toml`") as err:
+        rrl.World("/no/arena.toml")
+    assert isinstance(err.value, rrl.InvalidArena) and err.value.errno == errno.ENOENT
+    # a message without an unknown name is left as it is, and rewording is idempotent
+    assert str(rrl.InvalidConfig("`alpha`: must be finite")) == "`alpha`: must be finite"
+    once = str(rrl.InvalidConfig("unknown parameter `mu2`; expected one of: mu, tau"))
+    assert once == "unknown parameter `mu2`; did you mean `mu`? (known: mu, tau)"
+    assert str(rrl.InvalidConfig(once)) == once
+    for e in (rrl.InvalidConfig(once), rrl.MissingArenaFile("no arena file `x.toml`")):
+        again = pickle.loads(pickle.dumps(e))
+        assert type(again) is type(e) and str(again) == str(e)
+
+
 def test_a_missing_file_is_a_file_not_found_error_and_a_file_error(tmp_path: Path) -> None:
     for load in (rrl.Network.load, rrl.Arena.from_file):
         with pytest.raises(FileNotFoundError) as err:
