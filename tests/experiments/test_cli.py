@@ -274,3 +274,28 @@ def test_the_study_bar_is_drawn_only_when_asked(capsys: pytest.CaptureFixture[st
         quiet.say("alone")
     captured = capsys.readouterr()
     assert quiet.done == 2 and not quiet.shown and captured.err == "" and "alone" in captured.out
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="needs a pty")
+def test_the_study_bar_is_drawn_on_a_terminal_of_unknown_size() -> None:
+    import pty
+
+    code = (
+        "from rrl.study.progress import StudyBar\n"
+        "with StudyBar(4, desc='study') as bar:\n"
+        "    bar(4)\n"
+    )
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: its stderr is the pty, whose size is 0 x 0
+        os.execv(sys.executable, [sys.executable, "-c", code])
+    out = b""
+    while True:
+        try:
+            chunk = os.read(fd, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        out += chunk
+    os.waitpid(pid, 0)
+    assert "study: 100%" in out.decode(errors="replace") and "4/4" in out.decode()

@@ -8,6 +8,7 @@ once, so a resumed study starts where it stopped. The bar is drawn only on a ter
 
 from __future__ import annotations
 
+import shutil
 import sys
 from types import TracebackType
 from typing import Any
@@ -28,8 +29,16 @@ class StudyBar:
         if self.shown:
             from tqdm import tqdm
 
+            # The size from shutil, which falls back to 80 x 24 where the terminal reports
+            # none (a pty of size 0 x 0: tqdm's own reading then hides the bar).
+            size = shutil.get_terminal_size()
             self._bar = tqdm(
-                total=total, unit="run", desc=desc, dynamic_ncols=True, file=sys.stderr
+                total=total,
+                unit="run",
+                desc=desc,
+                ncols=size.columns,
+                nrows=size.lines,
+                file=sys.stderr,
             )
 
     def __call__(self, n: int) -> None:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import secrets
+import shutil
 import sys
 import time
 from collections.abc import Callable, Generator, Iterable, Iterator, Mapping, Sequence
@@ -184,7 +185,10 @@ def _progress(
     from tqdm import tqdm
 
     t0 = time.perf_counter()
-    with tqdm(total=total, unit="run", desc="sweep", dynamic_ncols=True) as bar:
+    # The size from shutil, which falls back to 80 x 24 where the terminal reports none
+    # (a pty of size 0 x 0, where tqdm's own reading hides the bar).
+    size = shutil.get_terminal_size()
+    with tqdm(total=total, unit="run", desc="sweep", ncols=size.columns, nrows=size.lines) as bar:
         for i, row in enumerate(results, 1):
             bar.update(1)
             rate = i * steps / max(time.perf_counter() - t0, 1e-9)
