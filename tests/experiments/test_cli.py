@@ -299,3 +299,13 @@ def test_the_study_bar_is_drawn_on_a_terminal_of_unknown_size() -> None:
         out += chunk
     os.waitpid(pid, 0)
     assert "study: 100%" in out.decode(errors="replace") and "4/4" in out.decode()
+
+
+def test_reproduce_help_names_the_presets_it_accepts() -> None:
+    from rrl.study import design
+
+    text = " ".join(_help("reproduce").split())
+    for name in design.PRESET_NAMES:
+        assert name in text
+    for name in set(rrl.PRESETS) - set(design.PRESET_NAMES):  # robust: not in the study
+        assert f" {name}" not in text.split("--preset NAME")[-1].split("--no-progress")[0]

@@ -265,7 +265,8 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument(
         "--preset",
         metavar="NAME",
-        help="without --full: the preset to run (default paper; robust, fast-predictor)",
+        help="without --full: the preset to run, one of the two the study compares: "
+        "paper (the default) or fast-predictor",
     )
     rp.add_argument(
         "--no-progress", action="store_true", help="no progress bar, even on a terminal"
