@@ -11,14 +11,15 @@ run directories behind every number (``runs/``; a second call resumes).
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
 
 from .. import _rrl, plots
 from ..errors import InvalidConfig
+from ..suggest import unknown
 from . import design
+from .progress import StudyBar
 from .tables import curves_table, markdown, policies_table, preset_claims
 
 
@@ -36,15 +37,20 @@ def reproduce(
     seeds: int = 10,
     steps: int = 2000,
     preset: str = "paper",
-    progress: Callable[[str], None] = print,
+    bar: bool | None = None,
 ) -> Path:
-    """Run the experiments and write ``out/report.md`` with figures; returns its path."""
+    """Run the experiments and write ``out/report.md`` with figures; returns its path.
+    ``bar``: a progress bar over the runs (default: only on a terminal)."""
     if preset not in design.PRESET_NAMES:
-        raise InvalidConfig(f"unknown preset `{preset}`; presets: {', '.join(design.PRESET_NAMES)}")
+        raise InvalidConfig(unknown("preset", preset, design.PRESET_NAMES, known_label="presets"))
     out.mkdir(parents=True, exist_ok=True)
     vs = [v for v in design.variants() if v.group == "reproduction" and v.preset == preset]
-    progress(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
-    frame = design.run_study(vs, list(range(seeds)), steps, out / "runs", progress=False)
+    seed_list = list(range(seeds))
+    with StudyBar(design.count_runs(vs, seed_list), show=bar, desc="reproduce") as counter:
+        counter.say(f"policies 1, 2, 3A, 3B and exploration x {seeds} seeds ({preset}) ...")
+        frame = design.run_study(
+            vs, seed_list, steps, out / "runs", progress=False, on_done=counter
+        )
     m = design.study_measures(vs, frame)
     table = preset_claims(m, preset)
 
@@ -53,10 +59,14 @@ def reproduce(
     collision = {v.key: v.label for v in vs if v.experiment == "collision"}
     exploration = {v.key: v.label for v in vs if v.experiment == "exploration"}
     plots.reinforcement_curves(
-        _metrics(frame, collision), path=figs / "policies.png", title="Experiment 1: policies"
+        _metrics(frame, collision),
+        path=figs / "policies.png",
+        title=f"Experiment 1 (collision avoidance) under each policy, preset {preset}",
     )
     plots.reinforcement_curves(
-        _metrics(frame, exploration), path=figs / "exploration.png", title="Experiment 2"
+        _metrics(frame, exploration),
+        path=figs / "exploration.png",
+        title=f"Experiment 2 (exploration), preset {preset}",
     )
     first = {
         exp: Path(str(frame.loc[frame["variant"] == key, "path"].iloc[0]))
@@ -68,7 +78,14 @@ def reproduce(
     arena = _rrl.Arena.load("room")
     for exp, run_dir in first.items():
         m0 = pd.read_parquet(run_dir / "metrics.parquet")
-        plots.paths(m0, arena, arena.bounds, path=figs / f"{exp}_paths.png")
+        what = "collision, policy 3B" if exp == "collision" else "exploration"
+        plots.paths(
+            m0.assign(seed=0),
+            arena,
+            arena.bounds,
+            path=figs / f"{exp}_paths.png",
+            title=f"{what}, preset {preset}, arena room",
+        )
     net = _rrl.Network.load(first["collision"] / "network.rrl")
     features = plots.feature_table_markdown(plots.feature_table(net.state()))
 

@@ -16,9 +16,10 @@ from __future__ import annotations
 
 import os
 import secrets
+import shutil
 import sys
 import time
-from collections.abc import Generator, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Generator, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -123,11 +124,14 @@ def run_tasks(
     ray_address: str | None = None,
     progress: bool = True,
     out: str | None = None,
+    on_done: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
     """Run the tasks that are not finished yet (of any configs: a study mixes several),
     and return one summary row per task, sorted by variant and seed. On Ctrl-C the
     workers are stopped and :class:`rrl.SweepInterrupted` says how many of the tasks
-    are done (``out`` names the folder in its message)."""
+    are done (``out`` names the folder in its message). ``on_done(n)`` is told of
+    finished tasks as they come: first those finished before (possibly 0), then one by
+    one (a study's progress bar over several calls counts with it)."""
     if backend not in ("process", "ray"):
         raise InvalidConfig(f"unknown backend `{backend}`; expected `process` or `ray`")
     if not all_tasks:
@@ -136,6 +140,8 @@ def run_tasks(
     todo = [t for t, d in zip(all_tasks, done, strict=True) if d is None]
     rows = [_summary_row(t, d) for t, d in zip(all_tasks, done, strict=True) if d is not None]
     _announce_reruns(todo)
+    if on_done is not None:
+        on_done(len(rows))
     n_workers = max(1, workers or os.cpu_count() or 1)
     steps = max((int(t.config["steps"]) for t in todo), default=0)
     where = out or os.path.commonpath([t.out for t in all_tasks])
@@ -147,6 +153,8 @@ def run_tasks(
     try:
         for row in _progress(results, len(todo), steps, progress):
             rows.append(row)
+            if on_done is not None:
+                on_done(1)
     except KeyboardInterrupt:
         results.close()  # stops the pool's workers now, not when it is collected
         # Counted on disk: a run may have finished after the last one reported.
@@ -177,7 +185,10 @@ def _progress(
     from tqdm import tqdm
 
     t0 = time.perf_counter()
-    with tqdm(total=total, unit="run", desc="sweep", dynamic_ncols=True) as bar:
+    # The size from shutil, which falls back to 80 x 24 where the terminal reports none
+    # (a pty of size 0 x 0, where tqdm's own reading hides the bar).
+    size = shutil.get_terminal_size()
+    with tqdm(total=total, unit="run", desc="sweep", ncols=size.columns, nrows=size.lines) as bar:
         for i, row in enumerate(results, 1):
             bar.update(1)
             rate = i * steps / max(time.perf_counter() - t0, 1e-9)
