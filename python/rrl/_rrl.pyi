@@ -10,6 +10,7 @@ import numpy.typing as npt
 __all__ = [
     "ACTION_DESCRIPTIONS",
     "ACTION_NAMES",
+    "DEMONSTRATION_REWARD",
     "N_ACTIONS",
     "N_RAW",
     "PARAMETER_NAMES",
@@ -28,6 +29,7 @@ __all__ = [
     "_error_kinds",
     "_sim_error_kinds",
     "car_config_names",
+    "demonstrator_rules",
     "paper_config",
     "render",
     "run_loop",
@@ -39,6 +41,7 @@ __version__: str
 STATE_KEYS: list[str]
 PARAMETER_NAMES: list[str]
 ACTION_NAMES: list[str]
+DEMONSTRATION_REWARD: float
 ACTION_DESCRIPTIONS: list[str]
 
 def paper_config() -> dict[str, Any]:
@@ -243,8 +246,14 @@ def run_loop(
     steps: int,
     episode_steps: int | None = None,
     record_g: bool = False,
+    demonstration: tuple[str, int, float, int] | None = None,
 ) -> dict[str, npt.NDArray[Any]]:
-    """The closed loop in Rust (GIL released); the per-step log as numpy arrays."""
+    """The closed loop in Rust (GIL released); the per-step log as numpy arrays.
+    ``demonstration = (demonstrator, steps, reward, seed)``: the first ``steps`` steps
+    are the demonstrator's (MODEL.md §1.3)."""
+
+def demonstrator_rules(spec: str) -> str:
+    """A demonstrator (shipped name or TOML rules), checked; its rules as JSON."""
 
 @final
 class World:
@@ -335,8 +344,16 @@ class Network:
         seed: int = 0,
         **params: Any,
     ) -> Network: ...
-    def step(self, inputs: npt.ArrayLike | Sequence[float], reward: float | None = None) -> int:
-        """One step of MODEL.md §1.2; returns the action."""
+    def step(
+        self,
+        inputs: npt.ArrayLike | Sequence[float],
+        reward: float | None = None,
+        action: int | None = None,
+        demonstration_reward: float | None = None,
+    ) -> int:
+        """One step of MODEL.md §1.2; returns the action. With ``action``, MODEL.md
+        §1.3's demonstrated step: that action is taken and the controller also learns
+        from ``demonstration_reward`` (default ``DEMONSTRATION_REWARD``)."""
     def act(self, inputs: npt.ArrayLike | Sequence[float]) -> int:
         """The action the network would choose, without learning."""
     def last_step(self) -> dict[str, Any]:

@@ -57,6 +57,7 @@ COLUMNS = (
     "stage",
     "episode",
     "n_winners",
+    "demonstrated",
 )
 
 
@@ -171,7 +172,11 @@ def run(
     # Imported last, once everything else is checked and built.
     python_teacher = teacher or import_teacher(cfg.teacher.python)
     t0 = time.perf_counter()
-    if python_teacher is None:
+    if cfg.demonstration is not None and cfg.demonstration.steps > 0:
+        if python_teacher is not None:
+            raise InvalidConfig("a demonstration cannot be combined with a Python teacher")
+        log = _demonstrated(world, net, cfg)
+    elif python_teacher is None:
         log = _rrl.run_loop(
             world, net, cfg.teacher.schedule(), cfg.steps, cfg.episode_steps, cfg.record_g
         )
@@ -180,6 +185,42 @@ def run(
     wall = time.perf_counter() - t0
     g = log.pop("g", None)
     return Run(cfg, _frame(log), net, g if cfg.record_g else None, wall)
+
+
+def demonstrator_seed(seed: int) -> int:
+    """The seed of a demonstrator's own generator for a run seed (neither the
+    network's nor the world's stream)."""
+    return (world_seed(seed) ^ 0xD1B54A32D192ED03) % (1 << 64)
+
+
+def _demonstrated(world: _rrl.World, net: _rrl.Network, cfg: ExperimentConfig) -> dict[str, Any]:
+    """The run with ``[demonstration]``: a shipped demonstrator drives the first steps
+    in the Rust loop; a recorded drive is replayed first (:func:`rrl.demonstration.replay`),
+    then the Rust loop runs the remaining steps with the network driving."""
+    from . import demonstration as demo_mod
+
+    demo = cfg.demonstration
+    assert demo is not None
+    schedule = cfg.teacher.schedule()
+    if demo.source.lower() in demo_mod.DEMONSTRATORS:
+        spec = (demo.source.lower(), demo.steps, demo.reward, demonstrator_seed(cfg.seed))
+        return _rrl.run_loop(world, net, schedule, cfg.steps, cfg.episode_steps, cfg.record_g, spec)
+    if cfg.record_g:
+        raise InvalidConfig("record_g is not kept for a replayed drive (demonstration.source)")
+    drive = demo_mod.load_recording(demo.source, cfg.n_inputs, cfg.base_dir)
+    first = demo_mod.replay(net, world.coding, schedule[0][0], drive, demo.steps, demo.reward)
+    rest = cfg.steps - demo.steps
+    if rest == 0:
+        return first
+    log = _rrl.run_loop(world, net, schedule, rest, cfg.episode_steps, False)
+    out: dict[str, Any] = {}
+    for k, v in log.items():
+        if k == "g":
+            continue
+        head = np.asarray(first[k])
+        tail = np.asarray(v) + 1 if k == "episode" else np.asarray(v)
+        out[k] = np.concatenate([head.astype(tail.dtype), tail])
+    return out
 
 
 def _frame(log: dict[str, Any]) -> pd.DataFrame:
@@ -200,6 +241,7 @@ def _frame(log: dict[str, Any]) -> pd.DataFrame:
         cols[name] = sonar[:, i]
     for k in ("stage", "episode", "n_winners"):
         cols[k] = np.asarray(log[k], np.int64)
+    cols["demonstrated"] = np.asarray(log.get("demonstrated", np.zeros(n, bool)), bool)
     return pd.DataFrame(cols, columns=list(COLUMNS))
 
 
@@ -254,6 +296,8 @@ def _metrics_of(v: run_folder.Verified, cfg: ExperimentConfig) -> pd.DataFrame:
         m = pd.read_parquet(io.BytesIO(v.files["metrics.parquet"]))
     except Exception as e:  # pyarrow raises its own types for a damaged file
         raise InvalidRun(f"{v.path}: metrics.parquet does not read: {e}") from None
+    if "demonstrated" not in m.columns and list(m.columns) == list(COLUMNS[:-1]):
+        m["demonstrated"] = False  # a run saved before demonstrations were logged
     if list(m.columns) != list(COLUMNS):
         extra = sorted(set(m.columns) - set(COLUMNS))
         missing = [c for c in COLUMNS if c not in m.columns]

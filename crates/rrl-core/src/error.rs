@@ -77,6 +77,14 @@ pub enum Error {
         /// What is wrong, e.g. `"weight off its mask"`.
         problem: &'static str,
     },
+    /// A demonstrated action (`Network::demonstrate`, MODEL.md §1.3) is not one of the
+    /// network's `n_actions` actions.
+    ActionOutOfRange {
+        /// The action given.
+        action: usize,
+        /// `n_actions` of the network.
+        n_actions: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -123,6 +131,11 @@ impl fmt::Display for Error {
             Error::InvalidState { key, problem } => {
                 write!(f, "state key `{key}` is invalid: {problem}")
             }
+            Error::ActionOutOfRange { action, n_actions } => write!(
+                f,
+                "demonstrated action {action} is not an action of this network \
+                 (n_actions = {n_actions}: 0..{n_actions})"
+            ),
         }
     }
 }

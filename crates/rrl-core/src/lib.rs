@@ -80,6 +80,10 @@ pub const MAX_INTERNAL: f32 = 1e9;
 /// later step refused for |R'| > [`MAX_INTERNAL`]. With |p| ≤ 10^8 and
 /// |R| ≤ [`MAX_REWARD`], an ordinary next step stays far inside that bound.
 pub const MAX_PREDICTION: f32 = 1e8;
+/// ρ, the reinforcement a demonstrated action carries in the controller's updates
+/// (MODEL.md §1.3, `Network::demonstrate`), where a caller names none: the default of
+/// rrl's `[demonstration] reward` and of Python's `net.step(..., action=a)`.
+pub const DEMONSTRATION_REWARD: f32 = 0.5;
 pub use error::Error;
 pub use kernel::layout::Layout;
 pub use network::{Network, StepReport};

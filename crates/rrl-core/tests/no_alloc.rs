@@ -62,9 +62,15 @@ fn step_act_and_reset_do_not_allocate() {
             net.reset_traces();
         }
         sum += net.act(&inputs[(t + 3) % 8]).unwrap().action;
+        // MODEL.md §1.3's demonstrated step.
+        sum += net
+            .demonstrate(&inputs[t % 8], Some(r), t % 6, 0.5)
+            .unwrap()
+            .action;
     }
     // Errors do not allocate either.
     assert!(net.step(&inputs[0][..5], None).is_err());
+    assert!(net.demonstrate(&inputs[0], None, 6, 0.5).is_err());
     let after = ALLOCS.load(Ordering::SeqCst);
     COUNTED.with(|c| c.set(false));
     assert_eq!(after - before, 0, "step allocated {} times", after - before);

@@ -69,6 +69,7 @@ pub fn kind_of(err: &Error) -> Kind {
         | Error::InvalidReading { .. }
         | Error::InputTooLarge { .. }
         | Error::RewardTooLarge => Kind::InvalidInput,
+        Error::ActionOutOfRange { .. } => Kind::InvalidAction,
         Error::TooLarge { .. } => Kind::TooLarge,
         Error::InvalidState { .. } => Kind::InvalidState,
         Error::NumericalOverflow { .. } => Kind::NumericalError,

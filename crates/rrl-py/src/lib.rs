@@ -29,6 +29,10 @@ fn _rrl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STATE_KEYS", state::KEYS.to_vec())?;
     m.add("ACTION_NAMES", rrl_core::actions::NAMES.to_vec())?;
     m.add(
+        "DEMONSTRATION_REWARD",
+        f64::from(rrl_core::DEMONSTRATION_REWARD),
+    )?;
+    m.add(
         "ACTION_DESCRIPTIONS",
         rrl_core::actions::DESCRIPTIONS.to_vec(),
     )?;

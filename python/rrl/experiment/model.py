@@ -20,7 +20,14 @@ from pydantic import BaseModel, Field, model_validator
 from .. import _rrl
 from ..config import DEFAULT_PRESET, PRESETS
 from ..errors import InvalidConfig
-from .sections import ArenaSpec, CarSpec, NetworkSpec, StrictModel, TeacherSpec
+from .sections import (
+    ArenaSpec,
+    CarSpec,
+    DemonstrationSpec,
+    NetworkSpec,
+    StrictModel,
+    TeacherSpec,
+)
 
 __all__ = ["ExperimentConfig", "check_key"]
 
@@ -47,6 +54,10 @@ class ExperimentConfig(StrictModel):
     car: CarSpec = CarSpec()
     network: NetworkSpec = NetworkSpec()
     teacher: TeacherSpec = TeacherSpec()
+    demonstration: DemonstrationSpec | None = None
+    """``[demonstration]``: the first steps driven by a demonstrator (MODEL.md §1.3);
+    unset, the network drives from the first step. Left out of :meth:`to_dict` when
+    unset, so that configs without it keep their hash."""
     grid: dict[str, list[Any]] = Field(default_factory=dict)
     """Default parameter grid for ``rrl sweep`` (``"network.alpha" = [0.05, 0.1]``)."""
     base_dir: str | None = None
@@ -75,6 +86,11 @@ class ExperimentConfig(StrictModel):
             raise ValueError("record_g keeps steps * n_features values: at most 2^28")
         if self.teacher.python is not None and self.teacher.stages is not None:
             raise ValueError("teacher.python and teacher.stages cannot be combined")
+        if self.demonstration is not None and self.demonstration.steps > self.steps:
+            raise ValueError(
+                f"demonstration.steps = {self.demonstration.steps} is more than the "
+                f"run's steps = {self.steps}"
+            )
         return self
 
     @property
@@ -103,7 +119,10 @@ class ExperimentConfig(StrictModel):
 
     def to_dict(self) -> dict[str, Any]:
         """The resolved configuration as plain data (JSON-safe)."""
-        return self.model_dump(mode="json")
+        out = self.model_dump(mode="json")
+        if out.get("demonstration") is None:
+            out.pop("demonstration", None)
+        return out
 
     def to_json(self) -> str:
         """The resolved configuration as JSON."""
@@ -119,6 +138,7 @@ def check_key(key: str) -> None:
         "network": NetworkSpec,
         "arena": ArenaSpec,
         "teacher": TeacherSpec,
+        "demonstration": DemonstrationSpec,
     }
     top = set(ExperimentConfig.model_fields)
     if not field:

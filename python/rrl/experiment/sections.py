@@ -20,6 +20,7 @@ from ..config import NetworkConfig
 __all__ = [
     "ArenaSpec",
     "CarSpec",
+    "DemonstrationSpec",
     "NetworkSpec",
     "StageSpec",
     "TeacherSpec",
@@ -236,3 +237,26 @@ _POLICY_ALIASES = {
     "3b": "policy3b",
     "collision": "policy3b",
 }
+
+
+class DemonstrationSpec(StrictModel):
+    """Learning by demonstration (the paper's future work; MODEL.md §1.3): the run's first
+    ``steps`` steps are driven by ``source`` while the network learns from them, then
+    the network drives and learns from the teacher as usual."""
+
+    source: str
+    """``wander`` (the shipped demonstrator, run in the Rust loop), a run folder, or a
+    Parquet file of a recorded drive (sensor columns and ``action``; ``rrl drive`` writes
+    one). Relative paths are taken from the experiment file's folder."""
+    steps: int = Field(300, ge=0, le=10**8)
+    """Demonstrated steps, from the first (at most the run's ``steps``)."""
+    reward: float = Field(float(_rrl.DEMONSTRATION_REWARD), ge=-1e6, le=1e6)
+    """rho, the reinforcement a demonstrated action carries in the controller's updates
+    (MODEL.md §1.3); the predictor learns from the teacher's R alone."""
+
+    @field_validator("source")
+    @classmethod
+    def _not_empty(cls, source: str) -> str:
+        if not source.strip():
+            raise ValueError("must name a demonstrator (wander), a run folder or a Parquet file")
+        return source

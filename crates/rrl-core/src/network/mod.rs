@@ -7,7 +7,7 @@ mod step;
 
 use buffers::Scratch;
 pub use buffers::StepReport;
-use step::StepBody;
+use step::{Mode, StepBody};
 
 use crate::kernel::layout::Layout;
 use crate::kernel::simd::Kernel;
@@ -158,6 +158,52 @@ impl Network {
         self.check_inputs(inputs)?;
         let rng_before = self.rng.clone();
         if let Err(e) = self.kernel.run(StepBody::learn(self, inputs, reward)) {
+            self.rng = rng_before;
+            self.reported = false; // the step buffers may hold a partial step
+            return Err(e);
+        }
+        Ok(self.report())
+    }
+
+    /// A demonstrated step (MODEL.md §1.3): MODEL.md §1.2 with `action` given in place
+    /// of eq. 5's argmax. Eligibility e' (eq. 15) follows the given action, the
+    /// predictor learns from `reward` as in `step`, and the controller's updates (eq.
+    /// 24-25) learn from R' + `demonstration_reward` (ρ). `action` ≥ `n_actions` is
+    /// [`Error::ActionOutOfRange`]; a ρ that is not finite or beyond [`MAX_REWARD`] is
+    /// refused as a reward is. On error the state and the generator are unchanged; like
+    /// `step`, this allocates nothing.
+    pub fn demonstrate(
+        &mut self,
+        inputs: &[f32],
+        reward: Option<f32>,
+        action: usize,
+        demonstration_reward: f32,
+    ) -> Result<StepReport<'_>, Error> {
+        let reward = reward.unwrap_or(0.0);
+        for r in [reward, demonstration_reward] {
+            if !r.is_finite() {
+                return Err(Error::NonFiniteReward);
+            }
+            if r.abs() > MAX_REWARD {
+                return Err(Error::RewardTooLarge);
+            }
+        }
+        if action >= self.config.n_actions {
+            return Err(Error::ActionOutOfRange {
+                action,
+                n_actions: self.config.n_actions,
+            });
+        }
+        self.check_inputs(inputs)?;
+        let rng_before = self.rng.clone();
+        let mode = Mode::Demonstrate {
+            action,
+            reward: demonstration_reward,
+        };
+        if let Err(e) = self
+            .kernel
+            .run(StepBody::demonstrate(self, inputs, reward, mode))
+        {
             self.rng = rng_before;
             self.reported = false; // the step buffers may hold a partial step
             return Err(e);

@@ -18,7 +18,7 @@ impl Network {
         reward: f32,
         mode: Mode,
     ) -> Result<(), Error> {
-        let learn = mode == Mode::Learn;
+        let learn = mode != Mode::Act;
         let c = self.config;
         let buf = &mut self.scratch;
         let weights = &mut self.weights;
@@ -125,6 +125,13 @@ impl Network {
             } else {
                 r
             };
+            // A demonstrated step (MODEL.md §1.3): the controller also learns from the
+            // reinforcement ρ that a demonstrated action carries (not the predictor, not
+            // eq. 21). The paper's step never takes this branch.
+            let r_ctrl = match mode {
+                Mode::Demonstrate { reward: rho, .. } => r_ctrl + rho,
+                _ => r_ctrl,
+            };
             // 7.4 Input weights (eq. 24, 12), in the pass that first applies the previous
             // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
             // to the next step's eq. 1, unless a column summed to 0.
@@ -150,7 +157,12 @@ impl Network {
         for a in buf.votes.iter_mut() {
             *a += self.rng.symmetric(c.noise_a);
         }
-        let action = argmax(&buf.votes);
+        // A demonstration gives the action in place of eq. 5's argmax (MODEL.md §1.3);
+        // the votes and their noise are computed all the same.
+        let action = match mode {
+            Mode::Demonstrate { action, .. } => action,
+            _ => argmax(&buf.votes),
+        };
         self.last_action = action;
         self.reported = true;
         if !learn {
@@ -177,12 +189,22 @@ impl Network {
     }
 }
 
-/// Whether a step learns (`Network::step`) or only acts (`Network::act`: steps 1-6
-/// and 8, no state changed).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Whether a step learns (`Network::step`), learns with a given action
+/// (`Network::demonstrate`) or only acts (`Network::act`: steps 1-6 and 8, no state
+/// changed).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Mode {
     /// The whole of MODEL.md §1.2.
     Learn,
+    /// MODEL.md §1.3's demonstrated step: the whole of §1.2 with `action` (checked to
+    /// be below `n_actions`) in place of eq. 5's argmax, and the controller's updates
+    /// learning from R' + `reward` (ρ).
+    Demonstrate {
+        /// The demonstrated action.
+        action: usize,
+        /// ρ, the reinforcement a demonstrated action carries.
+        reward: f32,
+    },
     /// Steps 1-6 and 8 only.
     Act,
 }
@@ -199,6 +221,22 @@ impl<'a> StepBody<'a> {
     /// A whole step with reinforcement `reward`.
     pub(super) fn learn(net: &'a mut Network, inputs: &'a [f32], reward: f32) -> Self {
         let mode = Mode::Learn;
+        Self {
+            net,
+            inputs,
+            reward,
+            mode,
+        }
+    }
+
+    /// A whole step with reinforcement `reward` and the action given (`mode` is
+    /// [`Mode::Demonstrate`]).
+    pub(super) fn demonstrate(
+        net: &'a mut Network,
+        inputs: &'a [f32],
+        reward: f32,
+        mode: Mode,
+    ) -> Self {
         Self {
             net,
             inputs,

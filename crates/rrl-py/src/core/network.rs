@@ -191,16 +191,54 @@ impl PyNetwork {
 
     /// One step of MODEL.md §1.2. `inputs`: the input vector now (float32 arrays are used
     /// without a copy); `reward`: the teacher's R for the previous action (None = 0).
-    /// Returns the action, 0..n_actions.
-    #[pyo3(signature = (inputs, reward=None))]
+    /// Returns the action, 0..n_actions. With `action` given, the step is MODEL.md §1.3's
+    /// demonstrated step: that action is taken in place of the network's choice, and the
+    /// controller also learns from `demonstration_reward` (ρ, default
+    /// `DEMONSTRATION_REWARD`); an action outside 0..n_actions is `InvalidAction` with
+    /// nothing changed.
+    #[pyo3(signature = (inputs, reward=None, action=None, demonstration_reward=None))]
     fn step(
         &mut self,
         py: Python<'_>,
         inputs: &Bound<'_, PyAny>,
         reward: Option<&Bound<'_, PyAny>>,
+        action: Option<&Bound<'_, PyAny>>,
+        demonstration_reward: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
         let reward = reward_of(py, reward)?;
-        self.with_inputs(py, inputs, |net, x| Ok(net.step(x, reward).py()?.action))
+        let rho = reward_of(py, demonstration_reward)?;
+        let Some(action) = action.filter(|a| !a.is_none()) else {
+            if rho.is_some() {
+                return Err(raise(
+                    py,
+                    Kind::InvalidInput,
+                    "demonstration_reward is given without an action".to_string(),
+                ));
+            }
+            return self.with_inputs(py, inputs, |net, x| Ok(net.step(x, reward).py()?.action));
+        };
+        let n_actions = self.inner.config().n_actions;
+        let bad = |what: String| raise(py, Kind::InvalidAction, what);
+        if action.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(bad("action must be an integer, got bool".to_string()));
+        }
+        let a: i64 = action.extract().map_err(|_| {
+            let tname = action
+                .get_type()
+                .name()
+                .map_or_else(|_| "?".into(), |n| n.to_string());
+            bad(format!("action must be an integer, got {tname}"))
+        })?;
+        let a = usize::try_from(a).map_err(|_| {
+            bad(format!(
+                "demonstrated action {a} is not an action of this network \
+                 (n_actions = {n_actions}: 0..{n_actions})"
+            ))
+        })?;
+        let rho = rho.unwrap_or(rrl_core::DEMONSTRATION_REWARD);
+        self.with_inputs(py, inputs, |net, x| {
+            Ok(net.demonstrate(x, reward, a, rho).py()?.action)
+        })
     }
 
     /// The action the network would choose, without learning (steps 1-6 and 8).

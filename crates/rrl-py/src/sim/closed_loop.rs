@@ -2,9 +2,11 @@
 //! and a teacher schedule, with the GIL released. No loop logic lives here.
 
 use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrl_sim::closed_loop::{self, LoopConfig, LoopError};
+use rrl_sim::Demonstrator;
+use rrl_sim::closed_loop::{self, Demonstration, LoopConfig, LoopError};
 use rrl_sim::schedule::{Schedule, Stage, Until};
 
 use crate::core::network::PyNetwork;
@@ -54,11 +56,34 @@ fn until(py: Python<'_>, i: usize, spec: Option<&Bound<'_, PyDict>>) -> PyResult
     Err(bad("expected `steps` or `hit_rate_below`"))
 }
 
+/// A demonstrator from a shipped name (`wander`) or the TOML text of its rules.
+fn demonstrator_of(spec: &str) -> PyResult<Demonstrator> {
+    let found = if Demonstrator::builtin_names().contains(&spec.to_ascii_lowercase().as_str())
+        || !spec.contains('=')
+    {
+        Demonstrator::builtin(spec)
+    } else {
+        Demonstrator::from_toml_str(spec)
+    };
+    found.map_err(sim_to_py)
+}
+
+/// Check a demonstrator (a shipped name or TOML rules); returns its rules as JSON.
+#[pyfunction]
+pub fn demonstrator_rules(spec: &str) -> PyResult<String> {
+    let d = demonstrator_of(spec)?;
+    serde_json::to_string(&d).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// Run `steps` control steps; returns the per-step log as numpy arrays (`reward`,
 /// `r_internal`, `prediction`, `action`, `hit`, `bumper_front`, `bumper_rear`, `x`,
-/// `y`, `heading`, `sonar` (steps × 5, flat), `stage`, `episode`, `n_winners`, `g`).
+/// `y`, `heading`, `sonar` (steps × 5, flat), `stage`, `episode`, `n_winners`,
+/// `demonstrated`, `g`). `demonstration = (demonstrator, steps, reward, seed)`: the
+/// first `steps` steps are driven by the demonstrator (a shipped name or TOML rules)
+/// and learnt by MODEL.md §1.3's demonstrated step with ρ = `reward`.
 #[pyfunction]
-#[pyo3(signature = (world, network, stages, steps, episode_steps=None, record_g=false))]
+#[pyo3(signature = (world, network, stages, steps, episode_steps=None, record_g=false, demonstration=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run_loop<'py>(
     py: Python<'py>,
     world: &Bound<'py, PyWorld>,
@@ -67,7 +92,17 @@ pub fn run_loop<'py>(
     steps: usize,
     episode_steps: Option<usize>,
     record_g: bool,
+    demonstration: Option<(String, usize, f32, u64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let demo = match demonstration {
+        Some((spec, steps, reward, seed)) => Some(Demonstration {
+            demonstrator: demonstrator_of(&spec)?,
+            steps,
+            reward,
+            seed,
+        }),
+        None => None,
+    };
     let mut schedule = Schedule {
         stages: Vec::with_capacity(stages.len()),
     };
@@ -89,7 +124,7 @@ pub fn run_loop<'py>(
     let (sim, coding) = (&mut w.inner, &w.coding);
     let net = n.inner_mut();
     let log = py
-        .detach(|| closed_loop::run(sim, net, coding, &schedule, &cfg))
+        .detach(|| closed_loop::run_demonstrated(sim, net, coding, &schedule, &cfg, demo.as_ref()))
         .map_err(|e| match e {
             LoopError::Sim(e) => sim_to_py(e),
             LoopError::Network(e) => to_py(e),
@@ -110,6 +145,7 @@ pub fn run_loop<'py>(
     d.set_item("stage", PyArray1::from_vec(py, log.stage))?;
     d.set_item("episode", PyArray1::from_vec(py, log.episode))?;
     d.set_item("n_winners", PyArray1::from_vec(py, log.n_winners))?;
+    d.set_item("demonstrated", PyArray1::from_vec(py, log.demonstrated))?;
     let n_feat = n.n_features();
     let g = PyArray1::from_vec(py, log.g);
     d.set_item(
@@ -125,5 +161,6 @@ pub fn run_loop<'py>(
 
 /// Register `run_loop`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run_loop, m)?)
+    m.add_function(wrap_pyfunction!(run_loop, m)?)?;
+    m.add_function(wrap_pyfunction!(demonstrator_rules, m)?)
 }

@@ -11,6 +11,7 @@ use rrl_core::Network;
 
 use crate::config::N_SONARS;
 use crate::control::coding::Coding;
+use crate::control::demonstrator::{Demonstrator, demonstrator_rng};
 use crate::control::schedule::{Progress, Schedule};
 use crate::error::SimError;
 use crate::world::World;
@@ -37,6 +38,21 @@ pub struct LoopConfig {
     pub episode_steps: Option<usize>,
     /// Keep G of every step (steps × n_features floats) for activity rasters.
     pub record_g: bool,
+}
+
+/// The first `steps` steps of a run driven by a demonstrator (MODEL.md §1.3): the
+/// network learns by `Network::demonstrate` from the demonstrator's actions, then
+/// drives on its own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Demonstration {
+    /// Who drives.
+    pub demonstrator: Demonstrator,
+    /// How many steps, from the first.
+    pub steps: usize,
+    /// ρ, the reinforcement a demonstrated action carries (MODEL.md §1.3).
+    pub reward: f32,
+    /// Seed of the demonstrator's own generator (exploration, ties).
+    pub seed: u64,
 }
 
 /// The per-step record of a run, one entry per control step in each column.
@@ -70,6 +86,8 @@ pub struct Log {
     pub episode: Vec<u32>,
     /// Number of local winners (eq. 2) in this step.
     pub n_winners: Vec<u32>,
+    /// The action was a demonstrator's (MODEL.md §1.3), not the network's choice.
+    pub demonstrated: Vec<bool>,
     /// G of every step, row-major steps × n_features (empty unless `record_g`).
     pub g: Vec<f32>,
 }
@@ -94,7 +112,12 @@ impl Log {
         ] {
             v.try_reserve_exact(n).map_err(too_large)?;
         }
-        for v in [&mut log.hit, &mut log.bumper_front, &mut log.bumper_rear] {
+        for v in [
+            &mut log.hit,
+            &mut log.bumper_front,
+            &mut log.bumper_rear,
+            &mut log.demonstrated,
+        ] {
             v.try_reserve_exact(n).map_err(too_large)?;
         }
         log.action.try_reserve_exact(n).map_err(too_large)?;
@@ -133,7 +156,32 @@ pub fn run(
     schedule: &Schedule,
     cfg: &LoopConfig,
 ) -> Result<Log, LoopError> {
+    run_demonstrated(world, net, coding, schedule, cfg, None)
+}
+
+/// [`run`], with the first `demo.steps` steps driven by `demo.demonstrator` (MODEL.md
+/// §1.3; the teacher's R is given as always, and the network learns through
+/// `Network::demonstrate`). `None` is [`run`] exactly.
+pub fn run_demonstrated(
+    world: &mut World,
+    net: &mut Network,
+    coding: &Coding,
+    schedule: &Schedule,
+    cfg: &LoopConfig,
+    demo: Option<&Demonstration>,
+) -> Result<Log, LoopError> {
     schedule.validate()?;
+    if let Some(d) = demo {
+        d.demonstrator.validate()?;
+        if !(d.reward.is_finite() && d.reward.abs() <= rrl_core::MAX_REWARD) {
+            return Err(SimError::config(
+                "demonstration.reward",
+                "must be finite and at most 1e6 in magnitude",
+            )
+            .into());
+        }
+    }
+    let mut demo_rng = demonstrator_rng(demo.map_or(0, |d| d.seed));
     if cfg.episode_steps == Some(0) {
         return Err(SimError::config("episode_steps", "must be at least 1").into());
     }
@@ -148,19 +196,29 @@ pub fn run(
     };
     let mut log = Log::try_with_capacity(cfg.steps, g_len)?;
     let mut inputs = vec![0.0f32; coding.n_inputs()];
-    coding.encode(&world.reading(), &mut inputs)?;
+    let mut reading = world.reading();
+    coding.encode(&reading, &mut inputs)?;
+    let mut previous = None;
     let mut progress = Progress::new(schedule);
     let mut reward = None;
     let mut episode = 0u32;
     for t in 0..cfg.steps {
         if cfg.episode_steps.is_some_and(|n| t > 0 && t % n == 0) {
             episode += 1;
-            let reading = world.reset(None);
+            reading = world.reset(None);
             coding.encode(&reading, &mut inputs)?;
             net.reset_traces();
             reward = None;
+            previous = None;
         }
-        let report = net.step(&inputs, reward)?;
+        let demonstrator = demo.filter(|d| t < d.steps);
+        let report = match demonstrator {
+            Some(d) => {
+                let a = d.demonstrator.choose(previous, &reading, &mut demo_rng);
+                net.demonstrate(&inputs, reward, a, d.reward)?
+            }
+            None => net.step(&inputs, reward)?,
+        };
         let action = report.action;
         log.r_internal.push(report.r_internal);
         log.prediction.push(report.prediction);
@@ -183,8 +241,11 @@ pub fn run(
         log.sonar.extend_from_slice(&out.reading.sonar);
         log.stage.push(progress.stage() as u16);
         log.episode.push(episode);
+        log.demonstrated.push(demonstrator.is_some());
         progress.record(schedule, out.hit);
         coding.encode(&out.reading, &mut inputs)?;
+        reading = out.reading;
+        previous = Some(action);
         reward = Some(r);
     }
     Ok(log)

@@ -6,10 +6,12 @@
 //! |---|---|
 //! | `coding` | [`crate::Coding`]: a reading into the network's inputs (MODEL.md §2); `CarConfig::with_coding_range` |
 //! | `teacher` | [`crate::Teacher`]: rules from a reading and an action to R (MODEL.md §4) |
+//! | `demonstrator` | [`crate::Demonstrator`]: rules from a reading to an action, who drives while the network learns by demonstration (MODEL.md §1.3) |
 //! | `schedule` | staged teachers: one until a step count or a hit-rate criterion, then the next |
 //! | `closed_loop` | code, step, act, teach, log: the paper's loop in Rust |
 
 pub mod closed_loop;
 pub(crate) mod coding;
+pub mod demonstrator;
 pub mod schedule;
 pub mod teacher;

@@ -1,0 +1,121 @@
+"""Learning by demonstration (MODEL.md §1.3): ``wander`` drives the first steps, the
+network the rest, under the paper's exploration teacher and the default preset.
+
+For ``room`` and every arena family, over 10 seeds: wander on its own (all 1000 steps
+driven), and the network after 0, 100, 300 and 1000 demonstrated steps (1000 steps in
+all). Per run: mean reward over the last 300 steps, coverage of the last 500
+(``rrl.analysis.coverage``) and hits in the last 100. Per setting: the IQM over seeds
+of the reward, the median coverage, and how many seeds have at most 2 hits in the last
+100; plus the mean reward curve (in windows of 50 steps).
+
+    python benches/demonstration.py            # report seeds -> benches/results/demonstration.json
+    python benches/demonstration.py --tune     # tuning seeds (printed only)
+
+Room runs use network seeds ``REPORT_SEEDS[:10]`` (``TUNE_SEEDS[:10]`` with
+``--tune``); a family's run i draws arena ``seed[i]`` and uses network seed ``seed[i]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import rrl
+from rrl import analysis
+from rrl.analysis.stats import iqm
+
+STEPS = 1000
+DEMO_STEPS = (0, 100, 300, 1000)
+WINDOW = 50
+N_SEEDS = 10
+
+
+def one(args: tuple[str, int, int]) -> dict[str, Any]:
+    """One run: arena (``room`` or a family), seed, demonstrated steps."""
+    arena, seed, demo = args
+    over: dict[str, Any] = {"seed": seed, "steps": STEPS}
+    if arena != "room":
+        over.update(arena__family=arena, arena__seed=seed)
+    if demo > 0:
+        over.update(demonstration__source="wander", demonstration__steps=demo)
+    r = rrl.run("exploration", **over)
+    m = r.metrics
+    world_arena = rrl._rrl.Arena.load(r.config.arena_spec())
+    reward = m["reward"].to_numpy()
+    return {
+        "arena": arena,
+        "seed": seed,
+        "demonstrated": demo,
+        "final_reward": float(reward[-300:].mean()),
+        "coverage": float(analysis.coverage(m, world_arena, last=500)),
+        "hits_last_100": int(m["hit"].tail(100).sum()),
+        "curve": [float(x) for x in reward.reshape(-1, WINDOW).mean(axis=1)],
+    }
+
+
+def summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    rewards = [r["final_reward"] for r in runs]
+    return {
+        "iqm_final_reward": float(iqm(rewards)),
+        "median_coverage": float(np.median([r["coverage"] for r in runs])),
+        "seeds_at_most_2_hits": int(sum(r["hits_last_100"] <= 2 for r in runs)),
+        "curve": [float(x) for x in np.mean([r["curve"] for r in runs], axis=0)],
+        "runs": [{k: v for k, v in r.items() if k != "curve"} for r in runs],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--tune", action="store_true", help="tuning seeds, print only")
+    p.add_argument("--arenas", nargs="*", default=["room", *rrl.arenas.FAMILIES])
+    p.add_argument("--demo", nargs="*", type=int, default=list(DEMO_STEPS))
+    p.add_argument("--seeds", type=int, default=N_SEEDS)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--out", default=str(Path(__file__).parent / "results" / "demonstration.json"))
+    a = p.parse_args(argv)
+    seeds = list((rrl.arenas.TUNE_SEEDS if a.tune else rrl.arenas.REPORT_SEEDS)[: a.seeds])
+    jobs = [(ar, s, d) for ar in a.arenas for d in a.demo for s in seeds]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(a.workers) as pool:
+        results = list(pool.map(one, jobs, chunksize=4))
+    out: dict[str, Any] = {
+        "what": "exploration teacher, default preset, 1000 steps; wander drives the first "
+        "`demonstrated` steps (1000 = wander alone)",
+        "seeds": "tune" if a.tune else "report",
+        "seed_list": seeds,
+        "arenas": {},
+    }
+    for ar in a.arenas:
+        per: dict[str, Any] = {}
+        for d in a.demo:
+            per[str(d)] = summary(
+                [r for r in results if r["arena"] == ar and r["demonstrated"] == d]
+            )
+        wander = per.get(str(STEPS))
+        learned = per.get("300")
+        if wander and learned:
+            per["beats_wander"] = learned["iqm_final_reward"] > wander["iqm_final_reward"]
+        out["arenas"][ar] = per
+        line = "  ".join(
+            f"{d}: R {s['iqm_final_reward']:+.3f} cov {s['median_coverage']:.2f} "
+            f"ok {s['seeds_at_most_2_hits']}/{len(seeds)}"
+            for d, s in ((d, per[str(d)]) for d in a.demo)
+        )
+        print(f"{ar:10s} {line}", flush=True)
+    out["wall_time"] = time.perf_counter() - t0
+    if not a.tune:
+        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.out).write_text(json.dumps(out, indent=1) + "\n")
+        print(f"wrote {a.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
