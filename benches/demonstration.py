@@ -37,10 +37,10 @@ WINDOW = 50
 N_SEEDS = 10
 
 
-def one(args: tuple[str, int, int]) -> dict[str, Any]:
-    """One run: arena (``room`` or a family), seed, demonstrated steps."""
-    arena, seed, demo = args
-    over: dict[str, Any] = {"seed": seed, "steps": STEPS}
+def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
+    """One run: arena (``room`` or a family), seed, demonstrated steps, overrides."""
+    arena, seed, demo, extra = args
+    over: dict[str, Any] = {"seed": seed, "steps": STEPS, **extra}
     if arena != "room":
         over.update(arena__family=arena, arena__seed=seed)
     if demo > 0:
@@ -78,10 +78,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--demo", nargs="*", type=int, default=list(DEMO_STEPS))
     p.add_argument("--seeds", type=int, default=N_SEEDS)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument(
+        "--set", nargs="*", default=[], help="overrides, section.field=value (tuning only)"
+    )
     p.add_argument("--out", default=str(Path(__file__).parent / "results" / "demonstration.json"))
     a = p.parse_args(argv)
     seeds = list((rrl.arenas.TUNE_SEEDS if a.tune else rrl.arenas.REPORT_SEEDS)[: a.seeds])
-    jobs = [(ar, s, d) for ar in a.arenas for d in a.demo for s in seeds]
+    extra = {k.replace(".", "__"): v for k, v in rrl.experiment.parse_sets(a.set).items()}
+    jobs = [(ar, s, d, extra) for ar in a.arenas for d in a.demo for s in seeds]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(a.workers) as pool:
         results = list(pool.map(one, jobs, chunksize=4))
@@ -90,6 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         "`demonstrated` steps (1000 = wander alone)",
         "seeds": "tune" if a.tune else "report",
         "seed_list": seeds,
+        "overrides": extra,
         "arenas": {},
     }
     for ar in a.arenas:

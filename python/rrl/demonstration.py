@@ -14,7 +14,8 @@ chosen on and the action:
   network's own coding (MODEL.md §2), so a drive recorded with another car's sonars,
   or with another coding, is usable;
 * ``action``: an index 0..5 or a name of MODEL.md §3 (``LF``, ``SF``, ...);
-* optional ``x``, ``y``, ``heading`` (for plots and coverage).
+* optional ``x``, ``y``, ``heading``, the pose the action was chosen at (for plots and
+  coverage).
 
 It is a Parquet file (what ``rrl drive`` writes), or any rrl run folder, whose metrics
 (each row the reading *after* its action) are shifted into this form. The teacher's R
@@ -84,8 +85,8 @@ def _from_run(m: pd.DataFrame) -> pd.DataFrame:
     for c in ("bumper_front", "bumper_rear"):
         out[c] = out[c].astype(bool)
     out["action"] = m.loc[keep, "action"].to_numpy()
-    for c in ("x", "y", "heading"):
-        out[c] = m.loc[keep, c].to_numpy()
+    for c in ("x", "y", "heading"):  # where the action was chosen: after the one before
+        out[c] = prev.loc[keep, c].to_numpy()
     return out.reset_index(drop=True)
 
 

@@ -82,8 +82,11 @@ pub const MAX_INTERNAL: f32 = 1e9;
 pub const MAX_PREDICTION: f32 = 1e8;
 /// ρ, the reinforcement a demonstrated action carries in the controller's updates
 /// (MODEL.md §1.3, `Network::demonstrate`), where a caller names none: the default of
-/// rrl's `[demonstration] reward` and of Python's `net.step(..., action=a)`.
-pub const DEMONSTRATION_REWARD: f32 = 0.5;
+/// rrl's `[demonstration] reward` and of Python's `net.step(..., action=a)`. Chosen on
+/// the arena families' tuning seeds (`benches/demonstration.py --tune`): larger values
+/// imitate harder, so W' rows go one-hot on the demonstrator's commonest move (SF)
+/// and eq. 25, whose eligibility is proportional to W′, can no longer unlearn it.
+pub const DEMONSTRATION_REWARD: f32 = 0.1;
 pub use error::Error;
 pub use kernel::layout::Layout;
 pub use network::{Network, StepReport};

@@ -92,18 +92,24 @@ fn an_action_out_of_range_or_a_bad_rho_is_refused_with_nothing_changed() {
 }
 
 #[test]
-fn demonstrating_the_networks_own_choice_with_rho_zero_is_the_step_bit_for_bit() {
-    let config = NetworkConfig::paper();
-    let mut a = Network::new(config, 11).unwrap();
-    let mut b = Network::new(config, 11).unwrap();
-    for t in 0..300 {
+fn with_rho_zero_the_controller_is_untouched_while_the_predictor_learns() {
+    let mut n = Network::new(NetworkConfig::paper(), 11).unwrap();
+    n.step(&inputs(0), None).unwrap();
+    let before = n.state().clone();
+    for t in 0..200 {
         let r = if t % 7 == 0 { -1.0 } else { 0.3 };
-        let own = a.step(&inputs(t % 9), Some(r)).unwrap().action;
-        let given = b.demonstrate(&inputs(t % 9), Some(r), own, 0.0).unwrap();
-        assert_eq!(given.action, own);
+        n.demonstrate(&inputs(t % 9), Some(r), t % 6, 0.0).unwrap();
     }
-    assert_eq!(a.state(), b.state());
-    assert_eq!(a.rng(), b.rng());
+    let after = n.state();
+    // eq. 24-25 learn from rho = 0: W and W' as they were (up to the f32 rounding of
+    // eq. 12-13's division by sums of 1); eq. 21: nothing solidified.
+    let close = |a: &[f32], b: &[f32]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-5);
+    assert!(close(&after.w_in, &before.w_in));
+    assert!(close(&after.w_out, &before.w_out));
+    assert_eq!(after.solid, before.solid);
+    // The TD predictor (B.5) learnt from the teacher's R, and e' followed the actions.
+    assert_ne!(after.pred_w, before.pred_w);
+    assert_ne!(after.elig_out, before.elig_out);
 }
 
 #[test]

@@ -37,6 +37,9 @@ OPTIONS:
 PROTOCOL 1 (the answer stream starts with `# rrl-onboard protocol 1`):
     F <bf> <br> <left> <forward> <right> <up> <rear> <reward>  ->  A <action> <name>
         bumpers 0|1; ranges in metres; reward: R for the previous action, or `-`
+    F ... <reward> <demo>  ->  A <demo> <name> demo
+        a demonstrated action (the RC stick), 0-5 or LF SF RF LR SR RR (`-`: none):
+        taken and learned from (MODEL.md 1.3)
     R  -> OK reset      new episode (eligibility and predictor traces reset)
     S  -> OK saved <path> | E save <message>
     Q  -> OK quit       save and exit

@@ -14,6 +14,11 @@
 //! * a non-finite reward (`reward`) with good sensors: the reward is discarded, the
 //!   traces are reset and the network steps without it (its own action, no learning).
 //!
+//! A frame with a demonstrated action (MODEL.md §1.3) is stepped with
+//! [`Network::demonstrate`] (ρ = [`rrl_core::DEMONSTRATION_REWARD`]) and answered with
+//! that action; under a sonar fault it is answered with the demonstrated action and
+//! not learned from.
+//!
 //! Resetting the traces makes the next good frame the first of a new episode, so its
 //! reward (for the fallback action) is not learned from either.
 
@@ -111,6 +116,7 @@ pub struct Controller {
     inputs: Vec<f32>,
     fault_action: FaultAction,
     last_action: Option<usize>,
+    demonstrated: bool,
     frames: u64,
     faults: FaultCounts,
 }
@@ -144,6 +150,7 @@ impl Controller {
             coding,
             fault_action,
             last_action: None,
+            demonstrated: false,
             frames: 0,
             faults: FaultCounts::default(),
         })
@@ -152,6 +159,11 @@ impl Controller {
     /// The network (to checkpoint it).
     pub fn network(&self) -> &Network {
         &self.net
+    }
+
+    /// Whether the last answered action was a demonstrated one (MODEL.md §1.3).
+    pub fn demonstrated(&self) -> bool {
+        self.demonstrated
     }
 
     /// Frames answered so far (with or without a fault).
@@ -222,24 +234,40 @@ impl Controller {
                 Err(e) => return self.fallback(Fault::Network(e)),
             }
         }
-        let (result, fault) = match (sensor_fault, frame.reward) {
-            (Some(fault), _) => {
+        let rho = rrl_core::DEMONSTRATION_REWARD;
+        let (result, fault) = match (sensor_fault, frame.reward, frame.demo) {
+            (Some(fault), _, Some(a)) => {
+                self.net.reset_traces();
+                (Ok(a), Some(fault))
+            }
+            (Some(fault), _, None) => {
                 self.net.reset_traces();
                 (self.net.act(&self.inputs).map(|r| r.action), Some(fault))
             }
-            (None, Some(r)) if !r.is_finite() => {
+            (None, Some(r), demo) if !r.is_finite() => {
                 self.net.reset_traces();
-                let result = self.net.step(&self.inputs, None).map(|r| r.action);
-                (result, Some(Fault::Reward))
+                let result = match demo {
+                    Some(a) => self.net.demonstrate(&self.inputs, None, a, rho),
+                    None => self.net.step(&self.inputs, None),
+                };
+                (result.map(|r| r.action), Some(Fault::Reward))
             }
-            (None, reward) => (self.net.step(&self.inputs, reward).map(|r| r.action), None),
+            (None, reward, Some(a)) => (
+                self.net
+                    .demonstrate(&self.inputs, reward, a, rho)
+                    .map(|r| r.action),
+                None,
+            ),
+            (None, reward, None) => (self.net.step(&self.inputs, reward).map(|r| r.action), None),
         };
         match result {
             Ok(action) => {
                 if let Some(f) = fault {
                     self.faults.add(f.kind());
                 }
-                self.answer(action, fault)
+                let outcome = self.answer(action, fault);
+                self.demonstrated = frame.demo.is_some();
+                outcome
             }
             Err(e) => self.fallback(Fault::Network(e)),
         }
@@ -257,6 +285,7 @@ impl Controller {
 
     fn answer(&mut self, action: usize, fault: Option<Fault>) -> Outcome {
         self.frames += 1;
+        self.demonstrated = false;
         self.last_action = Some(action);
         Outcome::Action { action, fault }
     }

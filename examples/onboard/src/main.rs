@@ -215,6 +215,9 @@ fn serve(
                     );
                 }
                 write_action(&mut answer, action, fault.map(|f| f.kind()))?;
+                if s.ctl.demonstrated() {
+                    write!(answer, " demo")?;
+                }
             }
             Outcome::Error(f) => {
                 eprintln!(

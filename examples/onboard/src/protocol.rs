@@ -6,13 +6,16 @@
 //!
 //! | request | meaning | answer |
 //! |---|---|---|
-//! | `F <bf> <br> <left> <forward> <right> <up> <rear> <reward>` | a sensor frame | `A <action> <name>` |
+//! | `F <bf> <br> <left> <forward> <right> <up> <rear> <reward> [<demo>]` | a sensor frame | `A <action> <name>` (` demo` after it when demonstrated) |
 //! | `R` | new episode (`reset_traces`) | `OK reset` |
 //! | `S` | save the checkpoint now | `OK saved <path>` or `E save <message>` |
 //! | `Q` | save and quit | `OK quit` |
 //!
 //! `<bf>`, `<br>`: bumpers, `0` or `1`. Ranges in metres (`nan`, `inf`, negative:
 //! a faulty sonar). `<reward>`: the teacher's R for the previous action, or `-`.
+//! `<demo>`, optional: the action a person demonstrates (the RC transmitter's stick as
+//! the robot's board reads it), `0`-`5` or `LF SF RF LR SR RR`, or `-` for none
+//! (MODEL.md §1.3).
 //! Blank lines and lines starting with `#` are ignored (no answer).
 
 use core::fmt;
@@ -28,7 +31,7 @@ pub const MAX_LINE: usize = 256;
 /// Fields of a frame line, the tag `F` included.
 pub const FRAME_FIELDS: usize = 3 + N_SONARS + 1;
 /// Names of a frame's fields, by position (0 is the tag).
-pub const FIELD_NAMES: [&str; FRAME_FIELDS] = [
+pub const FIELD_NAMES: [&str; DEMO_FRAME_FIELDS] = [
     "tag",
     "bumper_front",
     "bumper_rear",
@@ -38,7 +41,11 @@ pub const FIELD_NAMES: [&str; FRAME_FIELDS] = [
     "up",
     "rear",
     "reward",
+    "demo",
 ];
+
+/// Fields of a frame line that carries a demonstrated action (MODEL.md §1.3).
+pub const DEMO_FRAME_FIELDS: usize = FRAME_FIELDS + 1;
 
 /// One sensor frame as sent by the robot (not yet checked for faulty values).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +59,8 @@ pub struct Frame {
     pub sonar: [f32; N_SONARS],
     /// The teacher's R for the previous action (`None` for `-`); may be non-finite here.
     pub reward: Option<f32>,
+    /// The demonstrated action (MODEL.md §1.3), when the frame carries one.
+    pub demo: Option<usize>,
 }
 
 /// A parsed request line.
@@ -92,11 +101,13 @@ pub enum FaultKind {
     Network,
     /// A checkpoint could not be written.
     Save,
+    /// The demonstrated action is none of `0`-`5`, `LF SF RF LR SR RR` or `-`.
+    Demo,
 }
 
 impl FaultKind {
     /// Every kind, in the order of the fault summary.
-    pub const ALL: [FaultKind; 10] = [
+    pub const ALL: [FaultKind; 11] = [
         FaultKind::Encoding,
         FaultKind::TooLong,
         FaultKind::Tag,
@@ -107,6 +118,7 @@ impl FaultKind {
         FaultKind::Reward,
         FaultKind::Network,
         FaultKind::Save,
+        FaultKind::Demo,
     ];
 
     /// The kind's name on the wire and in the summary.
@@ -122,6 +134,7 @@ impl FaultKind {
             FaultKind::Reward => "reward",
             FaultKind::Network => "network",
             FaultKind::Save => "save",
+            FaultKind::Demo => "demo",
         }
     }
 
@@ -168,6 +181,8 @@ pub enum Fault {
     Reward,
     /// See [`FaultKind::Network`].
     Network(rrl_core::Error),
+    /// See [`FaultKind::Demo`].
+    Demo,
 }
 
 impl Fault {
@@ -183,6 +198,7 @@ impl Fault {
             Fault::Sonar { .. } => FaultKind::Sonar,
             Fault::Reward => FaultKind::Reward,
             Fault::Network(_) => FaultKind::Network,
+            Fault::Demo => FaultKind::Demo,
         }
     }
 }
@@ -210,6 +226,10 @@ impl fmt::Display for Fault {
             ),
             Fault::Reward => write!(f, "reward is NaN or infinite; discarded"),
             Fault::Network(e) => write!(f, "network refused the step: {e}"),
+            Fault::Demo => write!(
+                f,
+                "field {FRAME_FIELDS} (demo) is not an action (0-5, LF SF RF LR SR RR) or -"
+            ),
         }
     }
 }
@@ -243,7 +263,7 @@ pub fn parse(line: &[u8]) -> Result<Request, Fault> {
         Some("R") => command(Request::Reset),
         Some("S") => command(Request::Save),
         Some("Q") => command(Request::Quit),
-        Some("F") if got != FRAME_FIELDS => Err(Fault::Fields {
+        Some("F") if got != FRAME_FIELDS && got != DEMO_FRAME_FIELDS => Err(Fault::Fields {
             expected: FRAME_FIELDS,
             got,
         }),
@@ -271,11 +291,23 @@ fn parse_frame<'a>(fields: &mut impl Iterator<Item = &'a str>) -> Result<Frame, 
             field: FRAME_FIELDS - 1,
         })?),
     };
+    let names = rrl_core::actions::NAMES;
+    let demo = match next() {
+        "" | "-" => None,
+        a => Some(
+            names
+                .iter()
+                .position(|n| *n == a)
+                .or_else(|| a.parse().ok().filter(|k| *k < names.len()))
+                .ok_or(Fault::Demo)?,
+        ),
+    };
     Ok(Frame {
         bumper_front,
         bumper_rear,
         sonar,
         reward,
+        demo,
     })
 }
 

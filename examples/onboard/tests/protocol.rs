@@ -13,6 +13,7 @@ fn frame(bf: bool, br: bool, sonar: [f32; 5], reward: Option<f32>) -> Request {
         bumper_rear: br,
         sonar,
         reward,
+        demo: None,
     })
 }
 
@@ -78,11 +79,12 @@ fn bad_lines_carry_their_fault() {
                 got: 8,
             },
         ),
+        (b"F 0 0 1 2 3 4 5 - 7", Fault::Demo),
         (
-            b"F 0 0 1 2 3 4 5 - 7",
+            b"F 0 0 1 2 3 4 5 - 1 7",
             Fault::Fields {
                 expected: 9,
-                got: 10,
+                got: 11,
             },
         ),
         (
@@ -242,4 +244,51 @@ fn command_line() {
     assert!(args(&["--fault-action", "stop"]).is_err());
     assert!(args(&["--seed"]).is_err());
     assert!(args(&["--baud", "9600"]).is_err());
+}
+
+#[test]
+fn a_frame_may_carry_a_demonstrated_action() {
+    let demo = |d: Option<usize>| {
+        Request::Frame(Frame {
+            bumper_front: false,
+            bumper_rear: false,
+            sonar: [1.0, 2.0, 3.0, 3.0, 3.0],
+            reward: Some(0.3),
+            demo: d,
+        })
+    };
+    assert_eq!(parse(b"F 0 0 1 2 3 3 3 0.3 LR").unwrap(), demo(Some(3)));
+    assert_eq!(parse(b"F 0 0 1 2 3 3 3 0.3 5").unwrap(), demo(Some(5)));
+    assert_eq!(parse(b"F 0 0 1 2 3 3 3 0.3 -").unwrap(), demo(None));
+    assert_eq!(parse(b"F 0 0 1 2 3 3 3 0.3").unwrap(), demo(None));
+    for bad in [&b"F 0 0 1 2 3 3 3 0.3 6"[..], b"F 0 0 1 2 3 3 3 0.3 lf"] {
+        assert_eq!(parse(bad).unwrap_err(), Fault::Demo);
+    }
+    assert!(matches!(
+        parse(b"F 0 0 1 2 3 3 3 0.3 SF x").unwrap_err(),
+        Fault::Fields { got: 11, .. }
+    ));
+    // The controller takes the demonstrated action, and learns from it.
+    let mut c = controller(FaultAction::Hold);
+    for a in [4usize, 0, 2] {
+        let line = format!("F 0 0 1 2 3 3 3 0.3 {a}");
+        assert_eq!(
+            c.handle_line(line.as_bytes()),
+            Outcome::Action {
+                action: a,
+                fault: None
+            }
+        );
+        assert!(c.demonstrated());
+    }
+    // Under a sonar fault: the demonstrated action, not learned from.
+    assert!(matches!(
+        c.handle_line(b"F 0 0 nan 2 3 3 3 0.3 RR"),
+        Outcome::Action {
+            action: 5,
+            fault: Some(Fault::Sonar { .. })
+        }
+    ));
+    c.handle_line(b"F 0 0 1 2 3 3 3 0.3 -");
+    assert!(!c.demonstrated());
 }

@@ -417,3 +417,69 @@ fn faulty_frames_are_counted_answered_and_survived() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn demonstrated_frames_from_the_rc_stick_are_answered_and_learned_from() {
+    use rrl_sim::demonstrator::demonstrator_rng;
+    let dir = scratch("demo");
+    let ck = dir.join("robot.ckpt");
+    let ck_arg = ck.to_str().unwrap();
+    let mut pty = Pty::open();
+    let child = spawn(&pty, true, &["--checkpoint", ck_arg, "--seed", "4"]);
+    let mut reference = controller(Network::new(NetworkConfig::paper(), 4).unwrap());
+    let mut sim = Sim::new(9);
+    let wander = rrl_sim::Demonstrator::wander();
+    let mut rng = demonstrator_rng(1);
+    let mut previous = None;
+    // The stick drives the first 60 frames (wander standing in for the person).
+    for _ in 0..60 {
+        let reading = sim.world.reading();
+        let a = wander.choose(previous, &reading, &mut rng);
+        let name = rrl_core::actions::NAMES[a];
+        let line = format!("{} {name}", frame_line(&reading, sim.reward));
+        pty.send(&line);
+        assert_eq!(pty.recv(), format!("A {a} {name} demo"));
+        assert_eq!(
+            reference.handle_line(line.as_bytes()),
+            Outcome::Action {
+                action: a,
+                fault: None
+            }
+        );
+        assert!(reference.demonstrated());
+        let out = sim.world.step(a).unwrap();
+        sim.reward = Some(sim.teacher.reinforcement(a, &out.reading));
+        previous = Some(a);
+    }
+    // Then the network drives (`-` in the demo field, or no field at all).
+    for t in 0..40 {
+        if t % 2 == 0 {
+            sim.step(&mut pty, &mut reference);
+        } else {
+            let line = format!("{} -", frame_line(&sim.world.reading(), sim.reward));
+            pty.send(&line);
+            let action = parse_answer(&pty.recv());
+            assert!(matches!(
+                reference.handle_line(line.as_bytes()),
+                Outcome::Action { action: a, fault: None } if a == action
+            ));
+            let out = sim.world.step(action).unwrap();
+            sim.reward = Some(sim.teacher.reinforcement(action, &out.reading));
+        }
+    }
+    // A demonstrated action that is none: answered, counted.
+    pty.send("F 0 0 1 1 1 3 3 - FLY");
+    assert!(pty.recv().ends_with("fault=demo"), "bad demo field");
+    reference.handle_line(b"F 0 0 1 1 1 3 3 - FLY");
+    pty.send("Q");
+    assert_eq!(pty.recv(), "OK quit");
+    let (status, stderr) = stderr_of(child);
+    assert!(status.success(), "{stderr}");
+    assert!(stderr.contains("demo=1"), "{stderr}");
+    assert_eq!(
+        std::fs::read(&ck).unwrap(),
+        checkpoint::encode(reference.network()),
+        "the binary learned from the demonstration as the library does"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

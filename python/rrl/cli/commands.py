@@ -208,3 +208,13 @@ def cmd_demo(args: argparse.Namespace) -> int:
         overwrite=args.overwrite,
     )
     return 0
+
+
+def cmd_drive(args: argparse.Namespace) -> int:
+    """``rrl drive``: drive the car from the keyboard and record it (:mod:`rrl.drive`)."""
+    from ..drive import drive
+
+    keys = None if args.keys is None else list(args.keys)
+    d = drive(args.out, keys=keys, arena=args.arena, seed=args.seed)
+    print(f"{len(d.rows)} steps driven; wrote {args.out} (replay: --set demonstration.source=...)")
+    return 0

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 from .. import __version__
-from .commands import cmd_demo, cmd_plot, cmd_reproduce, cmd_run, cmd_sweep
+from .commands import cmd_demo, cmd_drive, cmd_plot, cmd_reproduce, cmd_run, cmd_sweep
 
 EPILOG = """examples:
   rrl demo                                     learn collision avoidance in `room`, write figures
@@ -129,4 +129,16 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--overwrite", action="store_true", help="replace a different run in the folder")
     d.add_argument("--synthetic", action="store_true", help="the simulator-free demo")
     d.set_defaults(func=cmd_demo)
+
+    dr = sub.add_parser(
+        "drive",
+        help="drive the car from the keyboard, recording a demonstration",
+        description="q w e: LF SF RF, a s d: LR SR RR, x: stop. The drive is written as "
+        "Parquet, for [demonstration] source = <file> (rrl.drive).",
+    )
+    dr.add_argument("--out", default="drive.parquet", help="recording (drive.parquet)")
+    dr.add_argument("--arena", default="room", help="a shipped arena or an arena file (room)")
+    dr.add_argument("--seed", type=int, default=0, help="world seed (0)")
+    dr.add_argument("--keys", help="headless: these keys in order, no window (e.g. wwwqqe)")
+    dr.set_defaults(func=cmd_drive)
     return p

@@ -167,8 +167,9 @@ impl Network {
 
     /// A demonstrated step (MODEL.md §1.3): MODEL.md §1.2 with `action` given in place
     /// of eq. 5's argmax. Eligibility e' (eq. 15) follows the given action, the
-    /// predictor learns from `reward` as in `step`, and the controller's updates (eq.
-    /// 24-25) learn from R' + `demonstration_reward` (ρ). `action` ≥ `n_actions` is
+    /// predictor learns from `reward` as in `step` (R', eq. 20), the controller's
+    /// updates (eq. 24-25) learn from `demonstration_reward` (ρ) in place of R', and
+    /// nothing is solidified (eq. 21). `action` ≥ `n_actions` is
     /// [`Error::ActionOutOfRange`]; a ρ that is not finite or beyond [`MAX_REWARD`] is
     /// refused as a reward is. On error the state and the generator are unchanged; like
     /// `step`, this allocates nothing.

@@ -110,12 +110,18 @@ impl Network {
             core::mem::swap(&mut state.pred_w, &mut buf.pred_w_new); // the new W̄, no copy
             // 7.3 Solidification (eq. 21-23), over the previous step's G.
             let act_prev = &buf.active_prev[..buf.n_active_prev];
+            // A demonstrated step (MODEL.md §1.3) solidifies nothing: R̄ counts the
+            // network's own successes.
+            let r_solid = match mode {
+                Mode::Demonstrate { .. } => 0.0,
+                _ => r,
+            };
             solidification::accumulate(
                 &mut state.solid,
                 &mut buf.modulation,
                 &state.g,
                 act_prev,
-                r,
+                r_solid,
                 c.accum_rate,
             );
             // The controller's learning signal: R', plus the share β of a punishment that
@@ -125,11 +131,11 @@ impl Network {
             } else {
                 r
             };
-            // A demonstrated step (MODEL.md §1.3): the controller also learns from the
-            // reinforcement ρ that a demonstrated action carries (not the predictor, not
-            // eq. 21). The paper's step never takes this branch.
+            // A demonstrated step (MODEL.md §1.3): the controller learns from the
+            // reinforcement ρ that a demonstrated action carries, in place of R' (the
+            // predictor keeps R'). The paper's step never takes this branch.
             let r_ctrl = match mode {
-                Mode::Demonstrate { reward: rho, .. } => r_ctrl + rho,
+                Mode::Demonstrate { reward: rho, .. } => rho,
                 _ => r_ctrl,
             };
             // 7.4 Input weights (eq. 24, 12), in the pass that first applies the previous
@@ -197,8 +203,8 @@ pub(super) enum Mode {
     /// The whole of MODEL.md §1.2.
     Learn,
     /// MODEL.md §1.3's demonstrated step: the whole of §1.2 with `action` (checked to
-    /// be below `n_actions`) in place of eq. 5's argmax, and the controller's updates
-    /// learning from R' + `reward` (ρ).
+    /// be below `n_actions`) in place of eq. 5's argmax, the controller's updates
+    /// learning from `reward` (ρ) in place of R', and no solidification.
     Demonstrate {
         /// The demonstrated action.
         action: usize,
