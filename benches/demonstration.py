@@ -40,11 +40,11 @@ N_SEEDS = 10
 def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
     """One run: arena (``room`` or a family), seed, demonstrated steps, overrides."""
     arena, seed, demo, extra = args
-    over: dict[str, Any] = {"seed": seed, "steps": STEPS, **extra}
+    over: dict[str, Any] = {"seed": seed, "steps": STEPS}
     if arena != "room":
         over.update(arena__family=arena, arena__seed=seed)
     if demo > 0:
-        over.update(demonstration__source="wander", demonstration__steps=demo)
+        over.update(demonstration__source="wander", demonstration__steps=demo, **extra)
     r = rrl.run("exploration", **over)
     m = r.metrics
     world_arena = rrl._rrl.Arena.load(r.config.arena_spec())

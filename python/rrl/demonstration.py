@@ -2,8 +2,9 @@
 
 A demonstration is driven by someone other than the network: the shipped reactive
 demonstrator ``wander`` (rules from the reading now to an action, in a teacher's rule
-format; ``rrl._rrl.demonstrator_rules("wander")`` prints them), which drives the car in
-the Rust loop, or a **recorded drive**, replayed here through the network's
+format; ``rrl._rrl.demonstrator_rules("wander")`` prints them) or a demonstrator of
+one's own in a ``*.toml`` file of such rules, either of which drives the car in the
+Rust loop, or a **recorded drive**, replayed here through the network's
 demonstrated step (``net.step(inputs, reward, action=a)``).
 
 A recorded drive is a table, one row per control step, of the reading the action was
@@ -37,7 +38,7 @@ import pandas as pd
 from . import _rrl
 from .errors import InvalidConfig
 
-__all__ = ["DEMONSTRATORS", "SENSOR_COLUMNS", "load_recording", "replay"]
+__all__ = ["DEMONSTRATORS", "SENSOR_COLUMNS", "demonstrator_spec", "load_recording", "replay"]
 
 DEMONSTRATORS: tuple[str, ...] = ("wander",)
 """The shipped demonstrators, driven in the Rust loop."""
@@ -45,6 +46,28 @@ DEMONSTRATORS: tuple[str, ...] = ("wander",)
 SONAR_COLUMNS = ("sonar_left", "sonar_forward", "sonar_right", "sonar_up", "sonar_rear")
 SENSOR_COLUMNS: tuple[str, ...] = ("bumper_front", "bumper_rear", *SONAR_COLUMNS)
 """The raw sensor columns a recorded drive needs, besides ``action``."""
+
+
+def demonstrator_spec(source: str, base_dir: str | None = None) -> str | None:
+    """What the Rust loop drives with for ``source``: a shipped demonstrator's name, or
+    the text of a demonstrator's TOML rules file (``*.toml``, in the teacher's rule
+    format with an ``action`` per rule; checked here); ``None`` for a recorded drive."""
+    if source.lower() in DEMONSTRATORS:
+        return source.lower()
+    if not source.endswith(".toml"):
+        return None
+    path = Path(source)
+    if not path.is_absolute() and base_dir is not None and not path.exists():
+        path = Path(base_dir) / path
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise InvalidConfig(f"demonstrator file {str(path)!r} cannot be read: {e}") from None
+    try:
+        _rrl.demonstrator_rules(text)
+    except Exception as e:
+        raise InvalidConfig(f"demonstrator file {str(path)!r}: {e}") from None
+    return text
 
 
 def load_recording(

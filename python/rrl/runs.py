@@ -202,8 +202,9 @@ def _demonstrated(world: _rrl.World, net: _rrl.Network, cfg: ExperimentConfig) -
     demo = cfg.demonstration
     assert demo is not None
     schedule = cfg.teacher.schedule()
-    if demo.source.lower() in demo_mod.DEMONSTRATORS:
-        spec = (demo.source.lower(), demo.steps, demo.reward, demonstrator_seed(cfg.seed))
+    rules = demo_mod.demonstrator_spec(demo.source, cfg.base_dir)
+    if rules is not None:
+        spec = (rules, demo.steps, demo.reward, demonstrator_seed(cfg.seed))
         return _rrl.run_loop(world, net, schedule, cfg.steps, cfg.episode_steps, cfg.record_g, spec)
     if cfg.record_g:
         raise InvalidConfig("record_g is not kept for a replayed drive (demonstration.source)")

@@ -108,3 +108,20 @@ def test_too_short_a_drive_and_an_unknown_source_are_refused(tmp_path: Path) -> 
         rrl.run("exploration", steps=20, demonstration__source="nobody", demonstration__steps=5)
     with pytest.raises(rrl.InvalidConfig, match="more than the run's steps"):
         rrl.run("exploration", steps=20, demonstration__source="wander", demonstration__steps=50)
+
+
+def test_a_demonstrator_of_ones_own_drives_from_a_toml_file(tmp_path: Path) -> None:
+    rules = tmp_path / "left.toml"
+    rules.write_text('epsilon = 0.0\n[[rules]]\nwhen = "otherwise"\naction = 0\n')
+    r = rrl.run(
+        "exploration",
+        seed=0,
+        steps=60,
+        demonstration__source=str(rules),
+        demonstration__steps=40,
+    )
+    assert (r.metrics["action"][:40] == 0).all()
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[[rules]]\nwhen = "otherwise"\naction = 9\n')
+    with pytest.raises(rrl.InvalidConfig, match=r"bad.toml.*rules\[0\].action"):
+        rrl.run("exploration", steps=20, demonstration__source=str(bad), demonstration__steps=5)

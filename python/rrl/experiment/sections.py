@@ -245,7 +245,8 @@ class DemonstrationSpec(StrictModel):
     the network drives and learns from the teacher as usual."""
 
     source: str
-    """``wander`` (the shipped demonstrator, run in the Rust loop), a run folder, or a
+    """``wander`` (the shipped demonstrator, run in the Rust loop), a ``*.toml`` file of
+    demonstrator rules (``rrl-sim``'s ``Demonstrator`` format), a run folder, or a
     Parquet file of a recorded drive (sensor columns and ``action``; ``rrl drive`` writes
     one). Relative paths are taken from the experiment file's folder."""
     steps: int = Field(300, ge=0, le=10**8)
