@@ -44,7 +44,7 @@ def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
     if arena != "room":
         over.update(arena__family=arena, arena__seed=seed)
     if demo > 0:
-        over.update(demonstration__source="wander", demonstration__steps=demo, **extra)
+        over.update({"demonstration__source": "wander", "demonstration__steps": demo, **extra})
     r = rrl.run("exploration", **over)
     m = r.metrics
     world_arena = rrl._rrl.Arena.load(r.config.arena_spec())
@@ -105,8 +105,16 @@ def main(argv: list[str] | None = None) -> int:
             )
         wander = per.get(str(STEPS))
         learned = per.get("300")
+        if learned:
+            per["targets_300"] = {
+                "iqm_final_reward_ge_0.20": learned["iqm_final_reward"] >= 0.20,
+                "median_coverage_ge_0.50": learned["median_coverage"] >= 0.50,
+                "at_least_8_seeds_at_most_2_hits": learned["seeds_at_most_2_hits"] >= 8,
+            }
         if wander and learned:
-            per["beats_wander"] = learned["iqm_final_reward"] > wander["iqm_final_reward"]
+            gap = learned["iqm_final_reward"] - wander["iqm_final_reward"]
+            per["network_minus_wander"] = gap
+            per["beats_wander"] = gap > 0
         out["arenas"][ar] = per
         line = "  ".join(
             f"{d}: R {s['iqm_final_reward']:+.3f} cov {s['median_coverage']:.2f} "

@@ -95,7 +95,8 @@ impl Demonstrator {
     /// (right) sonar under 0.8 m → right (left) forward; otherwise straight forward; and
     /// one step in ten a uniformly random forward move. Decent, not perfect: walls met
     /// at a slant return no echo (the sonar's incidence limit), so it still bumps into
-    /// them now and then (`benches/results/demonstration.json` has its numbers).
+    /// them now and then (docs/DEMONSTRATION.md and `benches/results/demonstration.json` have
+    /// its numbers).
     pub fn wander() -> Self {
         use Choice::{Action, Open};
         use OpenMove::{ForwardOpen, ReverseOpen};
