@@ -18,7 +18,9 @@ chosen on and the action:
 * optional ``x``, ``y``, ``heading``, the pose the action was chosen at (for plots and
   coverage).
 
-It is a Parquet file (what ``rrl drive`` writes), or any rrl run folder, whose metrics
+It is a Parquet file (what ``rrl drive`` writes), a Minari dataset
+(``minari:<dataset_id>``, :mod:`rrl.minari_io`, an optional extra), or any rrl run
+folder, whose metrics
 (each row the reading *after* its action) are shifted into this form. The teacher's R
 for a recorded action is computed from the reading that follows it. Coded inputs
 (``input_0``, ``input_1``, ...) in a file are not used; a count of them that does not
@@ -76,6 +78,11 @@ def load_recording(
     """A recorded drive as a table of :data:`SENSOR_COLUMNS`, ``action`` (int 0..5) and
     ``x``, ``y``, ``heading`` (NaN when not recorded): a Parquet file or a run folder.
     ``n_inputs``: the network's, checked against coded columns the file may carry."""
+    if str(source).startswith("minari:"):
+        from .minari_io import read_minari
+
+        name = str(source)[len("minari:") :]
+        return _checked(read_minari(name), f"minari:{name}", n_inputs)
     path = Path(source)
     if not path.is_absolute() and base_dir is not None and not path.exists():
         path = Path(base_dir) / path
