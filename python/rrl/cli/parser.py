@@ -12,6 +12,7 @@ import textwrap
 from .. import __version__
 from .commands import (
     cmd_demo,
+    cmd_drive,
     cmd_export,
     cmd_import,
     cmd_plot,
@@ -339,4 +340,19 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--overwrite", action="store_true", help="replace a different run in the folder")
     d.add_argument("--synthetic", action="store_true", help="the simulator-free demo")
     d.set_defaults(func=cmd_demo)
+
+    dr = _sub(
+        sub,
+        "drive",
+        "drive the car from the keyboard, recording a demonstration",
+        "Opens a view of the simulated car and drives it from the keyboard: q w e are "
+        "left, straight and right forward (LF SF RF), a s d the same in reverse (LR SR "
+        "RR), x stops. The drive is written as Parquet, which an experiment replays as a "
+        "demonstration ([demonstration] source = <file>).",
+    )
+    dr.add_argument("--out", default="drive.parquet", help="recording (drive.parquet)")
+    dr.add_argument("--arena", default="room", help="a shipped arena or an arena file (room)")
+    dr.add_argument("--seed", type=int, default=0, help="world seed (0)")
+    dr.add_argument("--keys", help="headless: these keys in order, no window (e.g. wwwqqe)")
+    dr.set_defaults(func=cmd_drive)
     return p

@@ -18,7 +18,7 @@ impl Network {
         reward: f32,
         mode: Mode,
     ) -> Result<(), Error> {
-        let learn = mode == Mode::Learn;
+        let learn = mode != Mode::Act;
         let c = self.config;
         let buf = &mut self.scratch;
         let weights = &mut self.weights;
@@ -110,12 +110,18 @@ impl Network {
             core::mem::swap(&mut state.pred_w, &mut buf.pred_w_new); // the new W̄, no copy
             // 7.3 Solidification (eq. 21-23), over the previous step's G.
             let act_prev = &buf.active_prev[..buf.n_active_prev];
+            // A demonstrated step (MODEL.md §1.3) solidifies nothing: R̄ counts the
+            // network's own successes.
+            let r_solid = match mode {
+                Mode::Demonstrate { .. } => 0.0,
+                _ => r,
+            };
             solidification::accumulate(
                 &mut state.solid,
                 &mut buf.modulation,
                 &state.g,
                 act_prev,
-                r,
+                r_solid,
                 c.accum_rate,
             );
             // The controller's learning signal: R', plus the share β of a punishment that
@@ -124,6 +130,13 @@ impl Network {
                 r + c.direct_punishment * reward.min(0.0)
             } else {
                 r
+            };
+            // A demonstrated step (MODEL.md §1.3): the controller learns from the
+            // reinforcement ρ that a demonstrated action carries, in place of R' (the
+            // predictor keeps R'). The paper's step never takes this branch.
+            let r_ctrl = match mode {
+                Mode::Demonstrate { reward: rho, .. } => rho,
+                _ => r_ctrl,
             };
             // 7.4 Input weights (eq. 24, 12), in the pass that first applies the previous
             // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
@@ -150,7 +163,12 @@ impl Network {
         for a in buf.votes.iter_mut() {
             *a += self.rng.symmetric(c.noise_a);
         }
-        let action = argmax(&buf.votes);
+        // A demonstration gives the action in place of eq. 5's argmax (MODEL.md §1.3);
+        // the votes and their noise are computed all the same.
+        let action = match mode {
+            Mode::Demonstrate { action, .. } => action,
+            _ => argmax(&buf.votes),
+        };
         self.last_action = action;
         self.reported = true;
         if !learn {
@@ -177,12 +195,22 @@ impl Network {
     }
 }
 
-/// Whether a step learns (`Network::step`) or only acts (`Network::act`: steps 1-6
-/// and 8, no state changed).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Whether a step learns (`Network::step`), learns with a given action
+/// (`Network::demonstrate`) or only acts (`Network::act`: steps 1-6 and 8, no state
+/// changed).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Mode {
     /// The whole of MODEL.md §1.2.
     Learn,
+    /// MODEL.md §1.3's demonstrated step: the whole of §1.2 with `action` (checked to
+    /// be below `n_actions`) in place of eq. 5's argmax, the controller's updates
+    /// learning from `reward` (ρ) in place of R', and no solidification.
+    Demonstrate {
+        /// The demonstrated action.
+        action: usize,
+        /// ρ, the reinforcement a demonstrated action carries.
+        reward: f32,
+    },
     /// Steps 1-6 and 8 only.
     Act,
 }
@@ -199,6 +227,22 @@ impl<'a> StepBody<'a> {
     /// A whole step with reinforcement `reward`.
     pub(super) fn learn(net: &'a mut Network, inputs: &'a [f32], reward: f32) -> Self {
         let mode = Mode::Learn;
+        Self {
+            net,
+            inputs,
+            reward,
+            mode,
+        }
+    }
+
+    /// A whole step with reinforcement `reward` and the action given (`mode` is
+    /// [`Mode::Demonstrate`]).
+    pub(super) fn demonstrate(
+        net: &'a mut Network,
+        inputs: &'a [f32],
+        reward: f32,
+        mode: Mode,
+    ) -> Self {
         Self {
             net,
             inputs,
