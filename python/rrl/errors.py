@@ -108,14 +108,6 @@ class FileError(RrlError, OSError):
     subclass :class:`MissingFile`, also a ``FileNotFoundError``: ``except rrl.FileError``
     catches both, ``except FileNotFoundError`` the missing file only."""
 
-    def __new__(cls, *args: object) -> FileError:
-        # The Rust bindings raise FileError for every failed read; the message of a
-        # missing file (std::io's NotFound) is recognised here, so that it is a
-        # FileNotFoundError whichever layer raised it.
-        if cls is FileError and len(args) == 1 and _names_a_missing_file(str(args[0])):
-            cls = MissingFile
-        return OSError.__new__(cls, *args)
-
 
 class MissingFile(FileError, FileNotFoundError):
     """A file that does not exist (an arena or teacher file, a checkpoint): a
@@ -124,14 +116,6 @@ class MissingFile(FileError, FileNotFoundError):
     def __init__(self, *args: object) -> None:
         super().__init__(*args)
         self.errno = errno.ENOENT
-
-
-_MISSING_MARKS = ("(os error 2)", "entity not found", "no such file or directory")
-
-
-def _names_a_missing_file(message: str) -> bool:
-    lowered = message.lower()
-    return any(mark in lowered for mark in _MISSING_MARKS)
 
 
 class MissingArenaFile(InvalidArena, MissingFile):

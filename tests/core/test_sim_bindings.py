@@ -30,12 +30,15 @@ def test_every_sim_error_maps_to_a_named_class() -> None:
         "BlockedPose",
         "ShapeMismatch",
         "FileError",
+        "MissingFile",
         "TooLarge",
     }
     for name in kinds.values():
         cls = getattr(rrl, name)
         assert issubclass(cls, rrl.RrlError)
-        assert issubclass(cls, OSError if name == "FileError" else ValueError)
+        assert issubclass(cls, OSError if name in ("FileError", "MissingFile") else ValueError)
+    assert issubclass(rrl.MissingFile, FileNotFoundError)
+    assert issubclass(rrl.MissingFile, rrl.FileError)
 
 
 VALID = "[[walls]]\npoints = [[0, 0], [6, 0], [6, 4], [0, 4]]\nclosed = true\n"

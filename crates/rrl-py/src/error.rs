@@ -34,6 +34,8 @@ pub enum Kind {
     BlockedPose,
     /// Reading a file failed (`OSError`).
     FileError,
+    /// The file does not exist (`FileError`, `FileNotFoundError`).
+    MissingFile,
     /// A checkpoint that is truncated, corrupted or of another version (`ValueError`).
     Checkpoint,
     /// Sizes that need more memory than can be had (`InvalidConfig`, `MemoryError`).
@@ -53,6 +55,7 @@ impl Kind {
             Kind::InvalidAction => "InvalidAction",
             Kind::BlockedPose => "BlockedPose",
             Kind::FileError => "FileError",
+            Kind::MissingFile => "MissingFile",
             Kind::Checkpoint => "CheckpointError",
             Kind::TooLarge => "TooLarge",
         }
@@ -92,12 +95,20 @@ pub fn sim_kind_of(err: &SimError) -> Kind {
         SimError::UnknownName { .. } => Kind::InvalidConfig,
         SimError::BlockedPose { .. } => Kind::BlockedPose,
         SimError::BufferSize { .. } => Kind::ShapeMismatch,
-        SimError::Io(_) => Kind::FileError,
+        SimError::Io(e) => io_kind(e),
         SimError::TeacherSyntax(_) => Kind::InvalidConfig,
         SimError::InvalidReading { .. } => Kind::InvalidInput,
         SimError::TooLarge { .. } => Kind::TooLarge,
         // `SimError` is non-exhaustive: a variant added later is still an RrlError.
         _ => Kind::Base,
+    }
+}
+
+/// `MissingFile` for a file that does not exist, `FileError` for any other failed read.
+pub(crate) fn io_kind(err: &std::io::Error) -> Kind {
+    match err.kind() {
+        std::io::ErrorKind::NotFound => Kind::MissingFile,
+        _ => Kind::FileError,
     }
 }
 
@@ -138,11 +149,7 @@ pub fn load_to_py(path: &std::path::Path, err: rrl_core::checkpoint::LoadError) 
     use rrl_core::checkpoint::LoadError;
     let at = path.display();
     Python::attach(|py| match err {
-        LoadError::Io(e) => raise(
-            py,
-            Kind::FileError,
-            format!("cannot read checkpoint {at}: {e}"),
-        ),
+        LoadError::Io(e) => raise(py, io_kind(&e), format!("cannot read checkpoint {at}: {e}")),
         LoadError::Invalid(e) => raise(py, kind_of(&e), format!("{at}: {e}")),
     })
 }
@@ -193,6 +200,7 @@ pub fn _sim_error_kinds() -> Vec<(String, &'static str)> {
             got: 3,
         },
         SimError::Io(std::io::Error::from(std::io::ErrorKind::NotFound)),
+        SimError::Io(std::io::Error::from(std::io::ErrorKind::PermissionDenied)),
         rrl_sim::Teacher::from_toml_str("[[rules]").unwrap_err(),
         SimError::InvalidReading { sonar: 2 },
         SimError::TooLarge { what: "num_worlds" },

@@ -7,7 +7,7 @@ use rrl_core::{Network, NetworkConfig};
 
 use crate::core::config;
 use crate::core::state;
-use crate::error::{IntoPyResult, Kind, raise, to_py};
+use crate::error::{IntoPyResult, Kind, io_kind, raise, to_py};
 
 /// The learning controller of MODEL.md §1: `Network(n_inputs=22, n_features=250,
 /// n_actions=6, seed=0, **params)`, params named as in MODEL.md §1 (`alpha`, `lambda_`, ...).
@@ -335,7 +335,7 @@ impl PyNetwork {
         let bytes = rrl_core::checkpoint::try_encode(&self.inner).py()?;
         rrl_core::checkpoint::write_atomic(&path, &bytes).map_err(|e| {
             let msg = format!("cannot write checkpoint {}: {e}", path.display());
-            raise(py, Kind::FileError, msg)
+            raise(py, io_kind(&e), msg)
         })
     }
 
