@@ -24,8 +24,8 @@ impl Layout {
     }
 
     /// The faster layout for this kernel and mask (`slots` is the packed layout's size
-    /// in rows of 16, `pairs` the dense one's): packed when AVX-512 can take its inputs
-    /// from registers (at most 32 inputs), or when it holds few enough of the dense pairs
+    /// in rows of 16, `pairs` the dense one's): packed when AVX-512 or AVX2 can take its
+    /// inputs from registers (at most 32 inputs), or when it holds few enough of the dense pairs
     /// that even its gathers win ([`Layout::gather_break_even`]). With `std`,
     /// `RRL_LAYOUT=dense|packed` overrides it (for benchmarks and bug reports).
     pub(crate) fn choose(kernel: Kernel, n_in: usize, slots: usize, pairs: usize) -> Self {
@@ -64,10 +64,13 @@ impl Layout {
     }
 }
 
-/// Whether the packed passes can take the inputs from registers (`packed_avx512`).
+/// Whether the packed passes can take the inputs from registers (`packed_avx512`,
+/// `packed_avx2`).
 #[cfg(target_arch = "x86_64")]
 fn table_fits(kernel: Kernel, n_in: usize) -> bool {
-    kernel.has_avx512() && n_in <= crate::kernel::packed_avx512::MAX_INPUTS
+    use crate::kernel::{packed_avx2, packed_avx512};
+    kernel.has_avx512() && n_in <= packed_avx512::MAX_INPUTS
+        || kernel.has_avx2_only() && n_in <= packed_avx2::MAX_INPUTS
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -86,7 +89,7 @@ mod tests {
         assert_eq!(choose(Kernel::Portable, 200, 100, 200 * 64), Layout::Packed); // 12.5%
         assert_eq!(choose(Kernel::Portable, 200, 200, 200 * 64), Layout::Dense); // 25%
         for k in Kernel::available() {
-            let packed = if k.has_avx512() {
+            let packed = if k.has_avx512() || k.has_avx2_only() {
                 Layout::Packed
             } else {
                 Layout::Dense

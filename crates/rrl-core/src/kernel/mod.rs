@@ -8,6 +8,7 @@
 //! | `blocks` | matrices over the feature axis in 64-byte aligned blocks of 64 features |
 //! | `dense` | the passes of eq. 1, 12, 14, 24 over dense blocks (W, and W' for eq. 13, 25) |
 //! | `packed` | W and e by connection, 16 features per slot, and its portable passes |
+//! | `packed_avx2` | the packed passes in AVX2 intrinsics (`vpermps` + `vblendvps` input lookup) |
 //! | `packed_avx512` | the packed passes in AVX-512 intrinsics (`vpermt2ps` input lookup) |
 //! | `synapses` | W and e in the layout chosen per network; its passes dispatched |
 //! | `output` | W' and e' action-major: votes (eq. 4), eq. 13, 15, 25 |
@@ -24,6 +25,8 @@ pub(crate) mod layout;
 pub(crate) mod learn_scratch;
 pub(crate) mod output;
 pub(crate) mod packed;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod packed_avx2;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod packed_avx512;
 pub(crate) mod simd;

@@ -59,6 +59,15 @@ impl Kernel {
         false
     }
 
+    /// Whether this is the AVX2 kernel (whose CPU has AVX2; the AVX-512 kernel has
+    /// passes of its own).
+    pub(crate) fn has_avx2_only(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        return self == Kernel::Avx2;
+        #[cfg(not(target_arch = "x86_64"))]
+        false
+    }
+
     /// Lanes of `f32` per vector register.
     #[cfg(any(feature = "std", test))]
     fn width(self) -> usize {

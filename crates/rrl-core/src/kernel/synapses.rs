@@ -18,8 +18,35 @@ use crate::rule::eligibility::{self, Trace};
 use crate::rule::hebbian::normalize;
 use crate::{Error, memory};
 
+/// The register-table passes of the kernel `k` (`packed_avx512`, `packed_avx2`) when
+/// it has them and the inputs fit; returns whether one ran.
 #[cfg(target_arch = "x86_64")]
-use crate::kernel::packed_avx512::{try_learn as fast_learn, try_net_input as fast_net_input};
+#[inline(always)]
+fn fast_net_input(
+    k: Kernel,
+    p: &mut Packed,
+    inv: Option<&[f32]>,
+    x: &[f32],
+    z: &mut [f32],
+) -> bool {
+    crate::kernel::packed_avx512::try_net_input(k, p, inv, x, z)
+        || crate::kernel::packed_avx2::try_net_input(k, p, inv, x, z)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn fast_learn(
+    k: Kernel,
+    p: &mut Packed,
+    trace: bool,
+    c: &[f32],
+    g: &[f32],
+    kappa: f32,
+    scratch: &mut LearnScratch,
+) -> bool {
+    crate::kernel::packed_avx512::try_learn(k, p, trace, c, g, kappa, scratch)
+        || crate::kernel::packed_avx2::try_learn(k, p, trace, c, g, kappa, scratch)
+}
 
 /// No register-table passes off x86-64: the portable ones run.
 #[cfg(not(target_arch = "x86_64"))]
