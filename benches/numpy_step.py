@@ -7,14 +7,21 @@ and the Rust criterion figure (``cargo bench -p rrl-core --bench step``).
 Run from the repository root, after ``pip install .``::
 
     python benches/numpy_step.py            # prints a Markdown table, writes JSON
+    RRL_KERNEL=portable python benches/numpy_step.py --fresh
 
-Results go to ``benches/results/numpy_step.json``.
+Results go to ``benches/results/numpy_step.json``. ``--fresh`` measures the regime of
+the paper's runs instead: 3000 steps from a freshly made network (no warm-up), numpy
+and rrl alike, at the paper's size and at 1,000 features, and prints rrl's speed-up
+over numpy for each (the kernel is the one ``RRL_KERNEL`` names, else the widest).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import platform
+import statistics
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -23,7 +30,8 @@ import numpy as np
 
 import rrl
 
-N_IN, N_FEAT, N_ACT = 22, 250, 6
+N_IN, N_ACT = 22, 6
+N_FEAT = 250
 P = rrl.NetworkConfig.paper()
 STEPS = 20_000
 
@@ -31,7 +39,9 @@ STEPS = 20_000
 class NumpyNetwork:
     """MODEL.md §1.2, one step at a time, in numpy float32."""
 
-    def __init__(self, seed: int) -> None:
+    def __init__(self, seed: int, n_feat: int = 250) -> None:
+        global N_FEAT
+        N_FEAT = n_feat
         self.rng = np.random.default_rng(seed)
         f32 = np.float32
         self.mask_in = self.rng.random((N_IN, N_FEAT)) < P.p_in
@@ -107,7 +117,41 @@ def time_steps(step: Callable[[np.ndarray, float], int], xs: np.ndarray) -> floa
     return (time.perf_counter() - t0) / len(xs)
 
 
+def time_fresh(step: Callable[[np.ndarray, float], int], xs: np.ndarray) -> float:
+    """Seconds per step over ``len(xs)`` steps of a fresh network (no warm-up)."""
+    t0 = time.perf_counter()
+    for t in range(len(xs)):
+        step(xs[t], -1.0 if t % 7 == 0 else 0.8)
+    return (time.perf_counter() - t0) / len(xs)
+
+
+def fresh(steps: int = 3000, rounds: int = 5) -> None:
+    """The fresh-network regime: the median of ``rounds`` alternated runs of each."""
+    xs = inputs(steps)
+    kernel = os.environ.get("RRL_KERNEL", "widest")
+    print(f"kernel {kernel}, {steps} steps from a fresh network, median of {rounds}")
+    print("| features | numpy µs/step | rrl µs/step | rrl min | speed-up (medians) |")
+    print("|---|---|---|---|---|")
+    out = {}
+    for n_feat in (250, 1000):
+        ours, theirs = [], []
+        for r in range(rounds):
+            mu = 0.01 * 250 / n_feat
+            net = rrl.Network(seed=r, n_features=n_feat, mu=mu)
+            ours.append(time_fresh(net.step, xs))
+            theirs.append(time_fresh(NumpyNetwork(r, n_feat).step, xs))
+        a, b = statistics.median(ours), statistics.median(theirs)
+        print(f"| {n_feat} | {b * 1e6:.1f} | {a * 1e6:.2f} | {min(ours) * 1e6:.2f} | {b / a:.0f}x |")
+        out[n_feat] = {"rrl": ours, "numpy": theirs}
+    path = Path(__file__).parent / "results" / f"numpy_step_fresh_{kernel}.json"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(json.dumps(out, indent=2) + "\n")
+
+
 def main() -> None:
+    if "--fresh" in sys.argv:
+        fresh()
+        return
     xs = inputs(STEPS)
     results = {
         "numpy (float32, vectorised MODEL.md §1.2)": time_steps(NumpyNetwork(0).step, xs),

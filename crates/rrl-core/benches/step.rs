@@ -81,9 +81,8 @@ fn bench_frozen(c: &mut Criterion, id: &str, cfg: NetworkConfig, rec: &Recorded)
     let name = format!("{id}-frozen");
     // Build the network only when this id is selected (10^6 steps take seconds).
     let full = format!("step/{name}");
-    let wanted = std::env::args()
-        .skip(1)
-        .filter(|a| !a.starts_with('-'))
+    let wanted = filters()
+        .iter()
         .all(|f| full.contains(f.trim_start_matches('^').trim_end_matches('$')));
     if !wanted {
         return;
@@ -102,6 +101,30 @@ fn bench_frozen(c: &mut Criterion, id: &str, cfg: NetworkConfig, rec: &Recorded)
         })
     });
     group.finish();
+}
+
+/// The positional arguments (criterion's filters), without the options and their values.
+fn filters() -> Vec<String> {
+    const WITH_VALUE: [&str; 8] = [
+        "--warm-up-time",
+        "--measurement-time",
+        "--sample-size",
+        "--profile-time",
+        "--save-baseline",
+        "--baseline",
+        "--output-format",
+        "--color",
+    ];
+    let mut out = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        if WITH_VALUE.contains(&a.as_str()) {
+            args.next();
+        } else if !a.starts_with('-') {
+            out.push(a);
+        }
+    }
+    out
 }
 
 /// Both regimes at the paper's size and at 1k features; first checks that the paper's

@@ -18,7 +18,7 @@
 //! | `w·(1/s_j)`, then `flushed(.., false)` | `rule::hebbian::normalize` (eq. 12) |
 //! | `acc + w·x` | `rule::projection::accumulate` (eq. 1) |
 //! | `flushed(κ·e + (c_i·G_j)·w, .., true)` | `rule::eligibility::trace` (eq. 14) |
-//! | `(a_j·e) & (|e| ≥ cut)` | `a_j·rule::hebbian::significant(e, cut)` |
+//! | `a_j·(e & (|e| ≥ cut))` | `a_j·rule::hebbian::significant(e, cut)` |
 //! | `max(w + a_j·e, 0)` | `rule::hebbian::update` (eq. 24) |
 #![allow(unsafe_code)]
 
@@ -292,11 +292,13 @@ fn learn_half<const T: usize, const TRACE: bool, const CUT: bool>(
             // SAFETY: aligned and in bounds, as in `load_half`.
             unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
         }
-        // a_j·significant(e): with the cut-off, a product whose e is cut is +0 instead of
-        // a_j·(+0) = ±0, which leaves the sum w + product the same (w is never -0).
+        // a_j·significant(e): the cut e is zeroed before the multiply, as the rule does,
+        // so that no product is an f32 subnormal (zeroing the product afterwards gives
+        // the same bits, but the subnormal products cost a microcode assist each: the
+        // frozen regime, where nearly every e is cut, ran at half speed).
         let step = if CUT {
             let keep = _mm256_cmp_ps::<_CMP_NLT_UQ>(abs_ps(e), v.cut);
-            _mm256_and_ps(_mm256_mul_ps(v.rate, e), keep)
+            _mm256_mul_ps(v.rate, _mm256_and_ps(e, keep))
         } else {
             _mm256_mul_ps(v.rate, e)
         };
