@@ -9,7 +9,8 @@ Run from the repository root, after ``pip install .``::
     python benches/numpy_step.py            # prints a Markdown table, writes JSON
     RRL_KERNEL=portable python benches/numpy_step.py --fresh
 
-Results go to ``benches/results/numpy_step.json``. ``--fresh`` measures the regime of
+Results go to ``benches/results/numpy_step.json``. ``--fresh`` (which prints its
+table and the raw seconds, and writes no file) measures the regime of
 the paper's runs instead: 3000 steps from a freshly made network (no warm-up), numpy
 and rrl alike, at the paper's size and at 1,000 features, and prints rrl's speed-up
 over numpy for each (the kernel is the one ``RRL_KERNEL`` names, else the widest).
@@ -143,9 +144,7 @@ def fresh(steps: int = 3000, rounds: int = 5) -> None:
         a, b = statistics.median(ours), statistics.median(theirs)
         print(f"| {n_feat} | {b * 1e6:.1f} | {a * 1e6:.2f} | {min(ours) * 1e6:.2f} | {b / a:.0f}x |")
         out[n_feat] = {"rrl": ours, "numpy": theirs}
-    path = Path(__file__).parent / "results" / f"numpy_step_fresh_{kernel}.json"
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2) + "\n")
+    print(json.dumps(out))
 
 
 def main() -> None:

@@ -15,7 +15,8 @@
 //! A lane reads its input through an index. The passes here do that with plain
 //! indexing (LLVM emits a gather); `packed_avx512` does it with a two-register permute
 //! (`vpermt2ps`) when there are at most 32 inputs, which is what makes this layout
-//! faster than the dense one at the paper's density (BENCHMARKS.md).
+//! faster than the dense one at the paper's density (BENCHMARKS.md), and
+//! `packed_avx2` with up to four `vpermps` and three `vblendvps` per 8 lanes.
 
 use alloc::vec::Vec;
 
