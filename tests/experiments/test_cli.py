@@ -168,7 +168,12 @@ def test_ctrl_c_stops_a_sweep_keeps_its_runs_and_says_how_to_resume(tmp_path: Pa
     while not list(out.glob("base/seed-*/manifest.json")) and time.monotonic() < deadline:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    try:
+        _, err = proc.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)  # a hung sweep must not outlive the test
+        proc.communicate()
+        raise
     assert proc.returncode == 130, err
     assert err.count("\n") == 1 and "Traceback" not in err, err
     m = re.fullmatch(r"rrl: interrupted: (\d+) of 16 runs done; resume: (.*)\n", err)

@@ -14,8 +14,10 @@ from __future__ import annotations
 import multiprocessing
 import signal
 import sys
-from collections.abc import Callable, Generator, Sequence
+import threading
+from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 from typing import TypeVar
 
 from ..errors import MissingDependency
@@ -46,13 +48,42 @@ def process_map(fn: Callable[[T], R], items: Sequence[T], workers: int) -> Gener
     try:
         pending: set[Future[R]] = {pool.submit(fn, item) for item in items}
         while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            with _sigint_between_waits() as interrupted:
+                done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+            if interrupted:
+                _deliver_sigint(interrupted[0])
             for f in done:
                 yield f.result()
     except BaseException:
         stop_pool(pool)
         raise
     pool.shutdown(wait=True)
+
+
+@contextmanager
+def _sigint_between_waits() -> Iterator[list[object]]:
+    """Hold back Ctrl-C while ``wait`` runs: it takes every future's lock, and a
+    KeyboardInterrupt raised while it holds some would leave them held, so that the
+    pool's own thread blocks on them for ever (at the latest when the interpreter
+    exits). The handler that was there is returned (in the list) if Ctrl-C came."""
+    came: list[object] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield came
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    signal.signal(signal.SIGINT, lambda _signum, _frame: came.append(previous))
+    try:
+        yield came
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _deliver_sigint(handler: object) -> None:
+    """Do what Ctrl-C would have done under ``handler``, now that no lock is held."""
+    if callable(handler):
+        handler(signal.SIGINT, None)
+    elif handler != signal.SIG_IGN:
+        raise KeyboardInterrupt
 
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
