@@ -33,12 +33,14 @@
 //! `kernel` the storage and the passes that apply those functions (no arithmetic of
 //! its own); `network` the [`Network`] and its step, in MODEL.md §1.2's order.
 //!
-//! `unsafe` is denied workspace-wide and allowed in exactly three modules, each with
+//! `unsafe` is denied workspace-wide and allowed in exactly four modules, each with
 //! `// SAFETY:` comments and tests:
 //! - `kernel::simd`: calling the step compiled for AVX2 or AVX-512 after run-time
 //!   detection (or the build's target features) has confirmed the CPU has them;
 //! - `kernel::packed_avx512`: the same for its passes, and aligned loads and stores
 //!   of a slot's 64-byte arrays;
+//! - `kernel::packed_avx2`: the same for the AVX2 packed passes (inputs from registers
+//!   by permutes and blends);
 //! - `kernel::view`: the once-per-read refresh of the dense state behind a shared
 //!   reference (a cell filled at most once between two mutable accesses).
 #![cfg_attr(not(feature = "std"), no_std)]

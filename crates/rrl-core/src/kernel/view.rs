@@ -8,7 +8,7 @@
 //! network on a robot that never reads its state holds one copy of each matrix.
 //!
 //! The refresh happens behind a shared reference, so this module holds `unsafe` code
-//! (one of the three sites the crate doc lists): a cell that is filled at most once
+//! (one of the sites the crate doc lists): a cell that is filled at most once
 //! between two mutable accesses, guarded by an atomic flag (the pattern of `std::sync::OnceLock`,
 //! which `no_std` lacks, with buffers that are reused rather than reallocated).
 #![allow(unsafe_code)]
