@@ -142,7 +142,8 @@ def fresh(steps: int = 3000, rounds: int = 5) -> None:
             ours.append(time_fresh(net.step, xs))
             theirs.append(time_fresh(NumpyNetwork(r, n_feat).step, xs))
         a, b = statistics.median(ours), statistics.median(theirs)
-        print(f"| {n_feat} | {b * 1e6:.1f} | {a * 1e6:.2f} | {min(ours) * 1e6:.2f} | {b / a:.0f}x |")
+        cells = f"{b * 1e6:.1f} | {a * 1e6:.2f} | {min(ours) * 1e6:.2f} | {b / a:.0f}x"
+        print(f"| {n_feat} | {cells} |")
         out[n_feat] = {"rrl": ours, "numpy": theirs}
     print(json.dumps(out))
 
