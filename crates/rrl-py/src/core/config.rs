@@ -109,6 +109,11 @@ pub fn index(py: Python<'_>, what: &str, value: &Bound<'_, PyAny>, n: usize) -> 
 /// A Python real number (an `int`, a `float`, a numpy scalar, but not a bool) as f64;
 /// `Err` says what is wrong.
 pub fn real(value: &Bound<'_, PyAny>) -> Result<f64, &'static str> {
+    // A Python float, the common case (a reward at every step): read directly, without
+    // the attribute lookups below (they were a third of a small network's step call).
+    if let Ok(f) = value.cast_exact::<pyo3::types::PyFloat>() {
+        return Ok(f.value());
+    }
     if value.is_instance_of::<pyo3::types::PyBool>() {
         return Err("expected a number, got a bool");
     }
