@@ -26,19 +26,24 @@ import numpy.typing as npt
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Polygon, Wedge
+from matplotlib.patches import Polygon
 
 from .._rrl import ACTION_NAMES, SONAR_NAMES
+from ..errors import InvalidConfig
+from .artists import (
+    _BUMPER_IDLE,
+    _BUMPER_LIT,
+    _CAR_COLOUR,
+    _CONE_ALPHA,
+    _HIT_COLOUR,
+    _TRAIL_COLOUR,
+    _curve_lines,
+    _sonar_wedges,
+    _to_world,
+    car_outline,
+)
 
 __all__ = ["LiveView", "StepRecord", "car_outline"]
-
-_CAR_COLOUR = "#2b4c7e"
-_HIT_COLOUR = "#d62728"
-_BUMPER_IDLE = "0.7"
-_BUMPER_LIT = "#ff1f1f"
-_CONE_ALPHA = {True: 0.24, False: 0.07}  # heard an echo / read d_max (no echo)
-_SONAR_COLOURS = ("#4e79a7", "#f28e2b", "#59a14f", "#b07aa1", "#76b7b2")
-_TRAIL_COLOUR = "#1f2a44"
 
 
 @dataclass(frozen=True)
@@ -74,19 +79,6 @@ class StepRecord:
         )
 
 
-def _to_world(points: npt.ArrayLike, x: float, y: float, heading: float) -> npt.NDArray[np.float64]:
-    c, s = math.cos(heading), math.sin(heading)
-    p = np.asarray(points, dtype=np.float64)
-    out: npt.NDArray[np.float64] = p @ np.array([[c, s], [-s, c]]) + (x, y)
-    return out
-
-
-def car_outline(length: float, width: float) -> npt.NDArray[np.float64]:
-    """The car's corners in its own frame: front-left, front-right, rear-right, rear-left."""
-    hl, hw = length / 2.0, width / 2.0
-    return np.array([[hl, hw], [hl, -hw], [-hl, -hw], [-hl, hw]], dtype=np.float64)
-
-
 class LiveView:
     """A figure of the car in its arena and of the learning curve, updated per step.
 
@@ -116,7 +108,7 @@ class LiveView:
         from ..plots import draw_arena
 
         if block < 1 or trail < 1:
-            raise ValueError("block and trail must be at least 1")
+            raise InvalidConfig("the live view's block and trail must be at least 1")
         self.title = title
         self.steps = steps
         self.block = block
@@ -153,40 +145,7 @@ class LiveView:
             )
             line.set_label(f"bumper {which}")
             self.bumpers[which] = line
-        self.cones: list[Wedge] = []
-        self.echoes: list[Wedge] = []
-        for i, (name, sc) in enumerate(zip(SONAR_NAMES, self.sonars, strict=True)):
-            colour = _SONAR_COLOURS[i % len(_SONAR_COLOURS)]
-            dashed = sc.get("layer") == "tall"
-            cone = Wedge(
-                (0.0, 0.0),
-                float(sc["d_max"]),
-                0.0,
-                1.0,
-                fc=colour,
-                ec=colour,
-                alpha=0.18,
-                lw=0.8,
-                ls="--" if dashed else "-",
-                zorder=4,
-                label=f"sonar {name}",
-            )
-            echo = Wedge(
-                (0.0, 0.0),
-                1.0,
-                0.0,
-                1.0,
-                width=0.05,
-                fc=colour,
-                ec="none",
-                alpha=0.95,
-                zorder=5,
-                visible=False,
-            )
-            self.ax_arena.add_patch(cone)
-            self.ax_arena.add_patch(echo)
-            self.cones.append(cone)
-            self.echoes.append(echo)
+        self.cones, self.echoes = _sonar_wedges(self.ax_arena, self.sonars)
         (self.trail,) = self.ax_arena.plot([], [], color=_TRAIL_COLOUR, lw=1.0, alpha=0.6, zorder=3)
         (self.hit_marks,) = self.ax_arena.plot(
             [], [], ls="", marker="x", color=_HIT_COLOUR, mew=1.5, ms=5, zorder=3
@@ -210,30 +169,8 @@ class LiveView:
             framealpha=0.7,
         )
 
-        (self.reward_line,) = self.ax_curve.plot(
-            [], [], color=_TRAIL_COLOUR, marker=".", lw=1.4, label=f"mean R per {block} steps"
-        )
-        (self.hits_line,) = self.ax_hits.plot(
-            [], [], color=_HIT_COLOUR, marker=".", lw=1.0, label=f"hits per {block} steps"
-        )
-        # The block under way, as far as it has come: open markers, joined to the curve.
-        (self.reward_partial,) = self.ax_curve.plot(
-            [], [], color=_TRAIL_COLOUR, marker="o", mfc="none", ls=":", lw=1.0
-        )
-        (self.hits_partial,) = self.ax_hits.plot(
-            [], [], color=_HIT_COLOUR, marker="o", mfc="none", ls=":", lw=0.8
-        )
-        self.ax_curve.set_title(f"learning curve: mean R and hits per {block} steps")
-        self.ax_curve.set_xlabel("step")
-        self.ax_curve.set_ylabel("mean R")
-        self.ax_hits.set_ylabel("hits", color=_HIT_COLOUR)
-        self.ax_curve.set_ylim(-1.05, 1.05)
-        self.ax_hits.set_ylim(0, 10)
-        self.ax_curve.set_xlim(0, steps if steps else 10 * block)
-        self.ax_curve.axhline(0.0, color="0.8", lw=0.6)
-        self.ax_curve.legend(
-            handles=[self.reward_line, self.hits_line], loc="lower right", fontsize=7
-        )
+        curve = _curve_lines(self.ax_curve, self.ax_hits, block, steps)
+        self.reward_line, self.hits_line, self.reward_partial, self.hits_partial = curve
         self.xs: list[float] = []
         self.ys: list[float] = []
         self.hit_xy: list[tuple[float, float]] = []
