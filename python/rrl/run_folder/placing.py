@@ -10,7 +10,8 @@ import os
 import secrets
 import shutil
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -86,9 +87,10 @@ def write(
     out = Path(out)
     digest = config_hash(config)
     try:
-        _recover(out)
-        _check_replaceable(out, digest, overwrite)
         out.parent.mkdir(parents=True, exist_ok=True)
+        with _writers_of(out.parent):
+            _recover(out)
+            _check_replaceable(out, digest, overwrite)
         tmp = _sibling(out, "tmp")
         tmp.mkdir()
     except RunExists:
@@ -100,7 +102,8 @@ def write(
         if extra is not None:
             extra(tmp)
         _write_manifest(tmp, digest)
-        _place(tmp, out, digest, overwrite)
+        with _writers_of(out.parent):
+            _place(tmp, out, digest, overwrite)
     except BaseException as e:
         shutil.rmtree(tmp, ignore_errors=True)
         if isinstance(e, OSError) and not isinstance(e, RunExists | FileError):
@@ -108,6 +111,29 @@ def write(
         raise
     _recover(out)
     return out
+
+
+@contextmanager
+def _writers_of(parent: Path) -> Iterator[None]:
+    """Hold the parent folder's lock (``flock``, released when the block ends or the
+    process dies): rrl's writers check and place their runs one at a time, so none
+    reads a folder another is replacing. Where folders cannot be locked (Windows, some
+    network file systems) the checks of :func:`_check_replaceable` still run."""
+    try:
+        import fcntl
+
+        fd = os.open(parent, os.O_RDONLY)
+    except (ImportError, OSError):
+        yield
+        return
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except OSError:
+            pass
+        yield
+    finally:
+        os.close(fd)  # releases the lock
 
 
 def _write_manifest(folder: Path, digest: str) -> None:
