@@ -10,11 +10,11 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from matplotlib.lines import Line2D
-from matplotlib.patches import Wedge
+from matplotlib.patches import Polygon, Wedge
 
 from .._rrl import SONAR_NAMES
 
-__all__ = ["car_outline"]
+__all__ = ["CarArtists", "car_outline"]
 
 _CAR_COLOUR = "#2b4c7e"
 _HIT_COLOUR = "#d62728"
@@ -95,3 +95,66 @@ def _curve_lines(
     ax.axhline(0.0, color="0.8", lw=0.6)
     ax.legend(handles=[reward, hits], loc="lower right", fontsize=7)
     return reward, hits, reward_partial, hits_partial
+
+
+class CarArtists:
+    """The car on the arena's axes: its body with a nose mark, its bumpers (grey, red
+    while pressed) and each sonar's cone and echo arc; :meth:`place` moves them all."""
+
+    def __init__(self, ax: Any, car: Mapping[str, Any]) -> None:
+        self.sonars: Sequence[Mapping[str, Any]] = car["sonars"]
+        self.outline = car_outline(float(car["length"]), float(car["width"]))
+        front = self.outline[0, 0]
+        self.nose = np.array([[front, 0.0], [front - 0.12, 0.07], [front - 0.12, -0.07]])
+        self.body = Polygon(self.outline, closed=True, fc=_CAR_COLOUR, ec="0.1", lw=1, zorder=6)
+        self.nose_patch = Polygon(self.nose, closed=True, fc="white", ec="none", zorder=7)
+        ax.add_patch(self.body)
+        ax.add_patch(self.nose_patch)
+        # Bumpers: the front and rear edges, drawn thick.
+        self.bumper_local = {"front": self.outline[[0, 1]], "rear": self.outline[[2, 3]]}
+        self.bumpers: dict[str, Line2D] = {}
+        for which, pts in self.bumper_local.items():
+            (line,) = ax.plot(
+                pts[:, 0], pts[:, 1], color=_BUMPER_IDLE, lw=4, solid_capstyle="butt", zorder=8
+            )
+            line.set_label(f"bumper {which}")
+            self.bumpers[which] = line
+        self.cones, self.echoes = _sonar_wedges(ax, self.sonars)
+
+    @property
+    def artists(self) -> list[Any]:
+        """Everything that moves with the car."""
+        return [*self.cones, *self.echoes, self.body, self.nose_patch, *self.bumpers.values()]
+
+    def place(
+        self,
+        x: float,
+        y: float,
+        heading: float,
+        sonar: Sequence[float],
+        bumper_front: bool,
+        bumper_rear: bool,
+    ) -> None:
+        """The car at a pose, its bumpers as pressed, each cone out to its reading."""
+        self.body.set_xy(_to_world(self.outline, x, y, heading))
+        self.nose_patch.set_xy(_to_world(self.nose, x, y, heading))
+        for which, pressed in (("front", bumper_front), ("rear", bumper_rear)):
+            pts = _to_world(self.bumper_local[which], x, y, heading)
+            line = self.bumpers[which]
+            line.set_data(pts[:, 0], pts[:, 1])
+            line.set_color(_BUMPER_LIT if pressed else _BUMPER_IDLE)
+            line.set_linewidth(6 if pressed else 4)
+        for sc, cone, echo, reading in zip(
+            self.sonars, self.cones, self.echoes, sonar, strict=True
+        ):
+            mount = _to_world([[float(sc["mount_x"]), float(sc["mount_y"])]], x, y, heading)[0]
+            centre = math.degrees(heading) + float(sc["mount_deg"])
+            half = float(sc["cone_deg"]) / 2.0
+            heard = reading < float(sc["d_max"]) - 1e-6
+            cone.set_alpha(_CONE_ALPHA[heard])
+            echo.set_visible(heard)
+            for wedge in (cone, echo):
+                wedge.set_center((float(mount[0]), float(mount[1])))
+                wedge.set_radius(float(reading))
+                wedge.set_theta1(centre - half)
+                wedge.set_theta2(centre + half)

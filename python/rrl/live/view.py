@@ -25,23 +25,10 @@ import numpy as np
 import numpy.typing as npt
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
-from matplotlib.patches import Polygon
 
 from .._rrl import ACTION_NAMES, SONAR_NAMES
 from ..errors import InvalidConfig
-from .artists import (
-    _BUMPER_IDLE,
-    _BUMPER_LIT,
-    _CAR_COLOUR,
-    _CONE_ALPHA,
-    _HIT_COLOUR,
-    _TRAIL_COLOUR,
-    _curve_lines,
-    _sonar_wedges,
-    _to_world,
-    car_outline,
-)
+from .artists import _HIT_COLOUR, _TRAIL_COLOUR, CarArtists, _curve_lines, car_outline
 
 __all__ = ["LiveView", "StepRecord", "car_outline"]
 
@@ -126,26 +113,9 @@ class LiveView:
         self.ax_arena.set_xlabel("x (m)")
         self.ax_arena.set_ylabel("y (m)")
 
-        outline = car_outline(float(car["length"]), float(car["width"]))
-        self._outline = outline
-        self.car_patch = Polygon(outline, closed=True, fc=_CAR_COLOUR, ec="0.1", lw=1, zorder=6)
-        nose = np.array(
-            [[outline[0, 0], 0.0], [outline[0, 0] - 0.12, 0.07], [outline[0, 0] - 0.12, -0.07]]
-        )
-        self._nose = nose
-        self.nose_patch = Polygon(nose, closed=True, fc="white", ec="none", zorder=7)
-        self.ax_arena.add_patch(self.car_patch)
-        self.ax_arena.add_patch(self.nose_patch)
-        # Bumpers: the front and rear edges, drawn thick.
-        self._bumper_local = {"front": outline[[0, 1]], "rear": outline[[2, 3]]}
-        self.bumpers: dict[str, Line2D] = {}
-        for which, pts in self._bumper_local.items():
-            (line,) = self.ax_arena.plot(
-                pts[:, 0], pts[:, 1], color=_BUMPER_IDLE, lw=4, solid_capstyle="butt", zorder=8
-            )
-            line.set_label(f"bumper {which}")
-            self.bumpers[which] = line
-        self.cones, self.echoes = _sonar_wedges(self.ax_arena, self.sonars)
+        self.body = CarArtists(self.ax_arena, car)
+        self.car_patch, self.nose_patch = self.body.body, self.body.nose_patch
+        self.bumpers, self.cones, self.echoes = self.body.bumpers, self.body.cones, self.body.echoes
         (self.trail,) = self.ax_arena.plot([], [], color=_TRAIL_COLOUR, lw=1.0, alpha=0.6, zorder=3)
         (self.hit_marks,) = self.ax_arena.plot(
             [], [], ls="", marker="x", color=_HIT_COLOUR, mew=1.5, ms=5, zorder=3
@@ -252,47 +222,12 @@ class LiveView:
         bumper_rear: bool = False,
     ) -> None:
         """Place the car without counting a step (the start pose after a reset)."""
-        self._place(x, y, heading, sonar, bumper_front, bumper_rear)
+        self.body.place(x, y, heading, sonar, bumper_front, bumper_rear)
 
     # -- drawing ---------------------------------------------------------------
 
-    def _place(
-        self,
-        x: float,
-        y: float,
-        heading: float,
-        sonar: Sequence[float],
-        bumper_front: bool,
-        bumper_rear: bool,
-    ) -> None:
-        self.car_patch.set_xy(_to_world(self._outline, x, y, heading))
-        self.nose_patch.set_xy(_to_world(self._nose, x, y, heading))
-        for which, pressed in (("front", bumper_front), ("rear", bumper_rear)):
-            pts = _to_world(self._bumper_local[which], x, y, heading)
-            line = self.bumpers[which]
-            line.set_data(pts[:, 0], pts[:, 1])
-            line.set_color(_BUMPER_LIT if pressed else _BUMPER_IDLE)
-            line.set_linewidth(6 if pressed else 4)
-        for sc, cone, echo, reading in zip(
-            self.sonars, self.cones, self.echoes, sonar, strict=True
-        ):
-            mount = _to_world([[float(sc["mount_x"]), float(sc["mount_y"])]], x, y, heading)[0]
-            centre = math.degrees(heading) + float(sc["mount_deg"])
-            half = float(sc["cone_deg"]) / 2.0
-            cone.set_center((float(mount[0]), float(mount[1])))
-            cone.set_radius(float(reading))
-            cone.set_theta1(centre - half)
-            cone.set_theta2(centre + half)
-            heard = reading < float(sc["d_max"]) - 1e-6
-            cone.set_alpha(_CONE_ALPHA[heard])
-            echo.set_visible(heard)
-            echo.set_center((float(mount[0]), float(mount[1])))
-            echo.set_radius(float(reading))
-            echo.set_theta1(centre - half)
-            echo.set_theta2(centre + half)
-
     def _apply(self, rec: StepRecord) -> None:
-        self._place(rec.x, rec.y, rec.heading, rec.sonar, rec.bumper_front, rec.bumper_rear)
+        self.body.place(rec.x, rec.y, rec.heading, rec.sonar, rec.bumper_front, rec.bumper_rear)
         self.trail.set_data(self.xs, self.ys)
         if self.hit_xy:
             hx, hy = zip(*self.hit_xy[-self.trail_length :], strict=True)
