@@ -10,6 +10,14 @@ of the reward, the median coverage, and how many seeds have at most 2 hits in th
 
     python benches/demonstration.py            # report seeds -> benches/results/demonstration.json
     python benches/demonstration.py --tune     # tuning seeds (printed only)
+    python benches/demonstration.py --method bc-ppo   # -> demonstration_bc_ppo.json (rrl[sb3])
+    python benches/demonstration.py --doc docs/RESULTS.md   # both files -> its section
+
+``--method bc-ppo`` runs what a user would otherwise do (``rrl.baselines.bc_ppo``):
+wander's same demonstrated steps cloned into an SB3 PPO policy, then PPO for the rest
+of the 1000 steps. ``--doc`` runs nothing: it writes the section "Learning by
+demonstration" of that document (and ``docs/figures/demonstration.png``) from the two
+result files.
 
 Room runs use network seeds ``REPORT_SEEDS[:10]`` (``TUNE_SEEDS[:10]`` with
 ``--tune``); a family's run i draws arena ``seed[i]`` and uses network seed ``seed[i]``.
@@ -60,6 +68,32 @@ def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+def one_bc_ppo(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
+    """The same run by behavioural cloning then PPO: wander's first ``demo`` steps
+    (those of the rrl run with that demonstration) replayed and cloned, then PPO."""
+    from rrl.baselines.bc_ppo import bc_ppo
+
+    arena, seed, demo, _ = args
+    over: dict[str, Any] = {"seed": seed, "steps": max(demo, 1)}
+    if arena != "room":
+        over.update(arena__family=arena, arena__seed=seed)
+    if demo > 0:
+        over.update(demonstration__source="wander", demonstration__steps=demo)
+    drive = rrl.run("exploration", **over)
+    world_arena = rrl._rrl.Arena.load(drive.config.arena_spec())
+    m = bc_ppo(world_arena, "exploration", STEPS, seed, drive.metrics.head(demo))
+    reward = m["reward"].to_numpy()
+    return {
+        "arena": arena,
+        "seed": seed,
+        "demonstrated": demo,
+        "final_reward": float(reward[-300:].mean()),
+        "coverage": float(analysis.coverage(m, world_arena, last=500)),
+        "hits_last_100": int(m["hit"].tail(100).sum()),
+        "curve": [float(x) for x in reward.reshape(-1, WINDOW).mean(axis=1)],
+    }
+
+
 def summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
     rewards = [r["final_reward"] for r in runs]
     return {
@@ -81,17 +115,28 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--set", nargs="*", default=[], help="overrides, section.field=value (tuning only)"
     )
-    p.add_argument("--out", default=str(Path(__file__).parent / "results" / "demonstration.json"))
+    p.add_argument("--method", choices=("rrl", "bc-ppo"), default="rrl")
+    p.add_argument("--out", default=None, help="result file (default: by method)")
+    p.add_argument("--doc", default=None, help="write this document's section; run nothing")
     a = p.parse_args(argv)
+    results_dir = Path(__file__).parent / "results"
+    if a.doc is not None:
+        return write_doc(Path(a.doc), results_dir)
+    name = "demonstration.json" if a.method == "rrl" else "demonstration_bc_ppo.json"
+    a.out = a.out or str(results_dir / name)
     seeds = list((rrl.arenas.TUNE_SEEDS if a.tune else rrl.arenas.REPORT_SEEDS)[: a.seeds])
     extra = {k.replace(".", "__"): v for k, v in rrl.experiment.parse_sets(a.set).items()}
     jobs = [(ar, s, d, extra) for ar in a.arenas for d in a.demo for s in seeds]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(a.workers) as pool:
-        results = list(pool.map(one, jobs, chunksize=4))
+        results = list(pool.map(one if a.method == "rrl" else one_bc_ppo, jobs, chunksize=4))
     out: dict[str, Any] = {
         "what": "exploration teacher, default preset, 1000 steps; wander drives the first "
-        "`demonstrated` steps (1000 = wander alone)",
+        "`demonstrated` steps (1000 = wander alone)"
+        if a.method == "rrl"
+        else "exploration teacher, 1000 steps; wander's first `demonstrated` steps replayed "
+        "and cloned into SB3 PPO's policy (BCConfig), then PPO (PPOConfig) for the rest",
+        "method": a.method,
         "seeds": "tune" if a.tune else "report",
         "seed_list": seeds,
         "overrides": extra,
@@ -127,6 +172,22 @@ def main(argv: list[str] | None = None) -> int:
         Path(a.out).parent.mkdir(parents=True, exist_ok=True)
         Path(a.out).write_text(json.dumps(out, indent=1) + "\n")
         print(f"wrote {a.out}")
+    return 0
+
+
+def write_doc(doc: Path, results_dir: Path) -> int:
+    """The section "Learning by demonstration" of ``doc`` and its figure, from both
+    result files (``rrl.study.demonstration``)."""
+    from rrl.plots.demonstration_curves import demonstration_curves
+    from rrl.study import demonstration
+
+    ours = json.loads((results_dir / "demonstration.json").read_text())
+    theirs = json.loads((results_dir / "demonstration_bc_ppo.json").read_text())
+    figure = doc.parent / "figures" / "demonstration.png"
+    demonstration_curves(ours, theirs, figure)
+    text = demonstration.section(ours, theirs, figure.relative_to(doc.parent))
+    doc.write_text(demonstration.replace_section(doc.read_text(), text))
+    print(f"wrote the section of {doc} and {figure}")
     return 0
 
 

@@ -210,21 +210,26 @@ def ppo(
     sb3, torch = _import_sb3()
     env = _env(arena, teacher, seed, cfg.obs_mode)
     with _torch_threads(torch, cfg.torch_threads):
-        model = sb3.PPO(
-            "MlpPolicy",
-            env,
-            learning_rate=cfg.learning_rate,
-            n_steps=cfg.n_steps,
-            batch_size=cfg.batch_size,
-            n_epochs=cfg.n_epochs,
-            gamma=cfg.gamma,
-            gae_lambda=cfg.gae_lambda,
-            clip_range=cfg.clip_range,
-            ent_coef=cfg.ent_coef,
-            policy_kwargs={"net_arch": list(cfg.net_arch)},
-            seed=seed,
-            device="cpu",
-            verbose=0,
-        )
+        model = ppo_model(sb3, env, cfg, seed)
         model.learn(total_timesteps=steps)
     return _metrics(env, steps)
+
+
+def ppo_model(sb3: Any, env: gym.Env[Any, Any], cfg: PPOConfig, seed: int) -> Any:
+    """SB3's PPO on ``env`` with the settings of ``cfg``."""
+    return sb3.PPO(
+        "MlpPolicy",
+        env,
+        learning_rate=cfg.learning_rate,
+        n_steps=cfg.n_steps,
+        batch_size=cfg.batch_size,
+        n_epochs=cfg.n_epochs,
+        gamma=cfg.gamma,
+        gae_lambda=cfg.gae_lambda,
+        clip_range=cfg.clip_range,
+        ent_coef=cfg.ent_coef,
+        policy_kwargs={"net_arch": list(cfg.net_arch)},
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )

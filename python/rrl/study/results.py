@@ -16,7 +16,7 @@ import pandas as pd
 
 from .. import _rrl, plots
 from ..plots import study_figures as study_plots
-from . import beyond, beyond_tables, claims, design, methods
+from . import beyond, beyond_tables, claims, demonstration, design, methods
 from .progress import StudyBar
 from .tables import (
     EXPERIMENTS,
@@ -99,7 +99,9 @@ def _write(
     text = _document(
         m, mm, fig5, detectors, figures, seeds, steps, beyond_tables.section(bm, steps)
     )
-    doc.write_text(text)
+    old = doc.read_text() if doc.exists() else ""
+    kept = demonstration.kept_section(old)
+    doc.write_text(text if kept is None else demonstration.replace_section(text, kept))
     return doc
 
 
@@ -241,6 +243,7 @@ def _document(
         "                                # this file (its runs in runs/results)\n"
         "python benches/predictor_speed.py              # how fast P learns, per preset\n"
         "python benches/baselines.py   # benches/results/baselines.json\n"
-        "python benches/ablations.py   # benches/results/ablations_controllers.json\n```"
+        "python benches/ablations.py   # benches/results/ablations_controllers.json\n"
+        "python benches/demonstration.py --doc docs/RESULTS.md   # Learning by demonstration\n```"
     )
     return "\n\n".join(parts) + "\n"
