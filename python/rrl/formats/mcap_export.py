@@ -66,13 +66,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from .._rrl import ACTION_NAMES, SONAR_NAMES
 from ..errors import InvalidRun
 from ._deps import require
-from .markers import Markers, quaternion
+from .markers import Markers
+from .ros2_messages import FRAME_BASE, FRAME_ODOM, SONAR_HEIGHT, Ros2, sonar_frame
 
 __all__ = [
     "FRAME_BASE",
@@ -86,11 +86,6 @@ __all__ = [
     "sonar_frame",
     "write_mcap",
 ]
-
-FRAME_ODOM = "odom"
-FRAME_BASE = "base_link"
-SONAR_HEIGHT = {"left": 0.10, "forward": 0.10, "right": 0.10, "up": 0.20, "rear": 0.10}
-"""Nominal heights (m) of the sonar frames above ``base_link`` (the simulator is planar)."""
 
 TOPICS: dict[str, str] = {
     "/tf_static": "tf2_msgs/msg/TFMessage",
@@ -110,11 +105,6 @@ TOPICS: dict[str, str] = {
     "/arena": "visualization_msgs/msg/MarkerArray",
 }
 """Every topic an export writes, with its ROS 2 message type."""
-
-
-def sonar_frame(name: str) -> str:
-    """The frame id of sonar ``name`` (``sonar_left``, ...)."""
-    return f"sonar_{name}"
 
 
 @dataclass(frozen=True)
@@ -150,31 +140,7 @@ def messages(
     Humble's)."""
     typesys = require("rosbags.typesys", "exporting to MCAP")
     ts = typestore or typesys.get_typestore(typesys.Stores.ROS2_HUMBLE)
-    t = ts.types
-    Time, Header = t["builtin_interfaces/msg/Time"], t["std_msgs/msg/Header"]
-    Vector3, Quaternion = t["geometry_msgs/msg/Vector3"], t["geometry_msgs/msg/Quaternion"]
-    Transform, TransformStamped = (
-        t["geometry_msgs/msg/Transform"],
-        t["geometry_msgs/msg/TransformStamped"],
-    )
-    TFMessage, Range = t["tf2_msgs/msg/TFMessage"], t["sensor_msgs/msg/Range"]
-    Bool, Float32, Int8, String = (
-        t["std_msgs/msg/Bool"],
-        t["std_msgs/msg/Float32"],
-        t["std_msgs/msg/Int8"],
-        t["std_msgs/msg/String"],
-    )
-    Odometry, Point, Pose, Twist = (
-        t["nav_msgs/msg/Odometry"],
-        t["geometry_msgs/msg/Point"],
-        t["geometry_msgs/msg/Pose"],
-        t["geometry_msgs/msg/Twist"],
-    )
-    PoseCov, TwistCov = (
-        t["geometry_msgs/msg/PoseWithCovariance"],
-        t["geometry_msgs/msg/TwistWithCovariance"],
-    )
-
+    ros, markers = Ros2(ts), Markers(ts)
     period = float(car["step_duration"])
     sonars: Sequence[Mapping[str, Any]] = car["sonars"]
     if len(sonars) != len(SONAR_NAMES):
@@ -182,123 +148,63 @@ def messages(
 
     def stamp(k: int) -> tuple[int, Any]:
         ns = start_ns + round(k * period * 1e9)
-        return ns, Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-    def header(time: Any, frame: str) -> Any:
-        return Header(stamp=time, frame_id=frame)
-
-    def quat(yaw: float) -> Any:
-        x, y, z, w = quaternion(yaw)
-        return Quaternion(x=x, y=y, z=z, w=w)
+        return ns, ros.time(ns)
 
     ns0, t0 = stamp(0)
-    statics = [
-        TransformStamped(
-            header=header(t0, FRAME_BASE),
-            child_frame_id=sonar_frame(name),
-            transform=Transform(
-                translation=Vector3(
-                    x=float(sc["mount_x"]), y=float(sc["mount_y"]), z=SONAR_HEIGHT[name]
-                ),
-                rotation=quat(math.radians(float(sc["mount_deg"]))),
-            ),
-        )
-        for name, sc in zip(SONAR_NAMES, sonars, strict=True)
-    ]
-    yield Stamped("/tf_static", ns0, TFMessage(transforms=statics))
-    markers = Markers(ts)
-    MarkerArray = t["visualization_msgs/msg/MarkerArray"]
+    yield Stamped("/tf_static", ns0, ros.tf_static(t0, sonars))
     if arena is not None:
         obstacles = arena.obstacles() if callable(getattr(arena, "obstacles", None)) else arena
-        yield Stamped(
-            "/arena", ns0, MarkerArray(markers=markers.arena(header(t0, FRAME_ODOM), obstacles))
-        )
+        fans = markers.arena(ros.header(t0, FRAME_ODOM), obstacles)
+        yield Stamped("/arena", ns0, ros.marker_array(fans))
 
     cols = {c: metrics[c].to_numpy() for c in metrics.columns}
-    n = len(metrics)
-    zeros36 = np.zeros(36, dtype=np.float64)
     prev: tuple[float, float, float] | None = None
-    for k in range(n):
-        ns_k, _tk = stamp(k)
+    for k in range(len(metrics)):
+        ns_k, _ = stamp(k)
         action = int(cols["action"][k])
-        vx, wz = command_velocity(action, car)
-        yield Stamped(
-            "/cmd_vel",
-            ns_k,
-            Twist(linear=Vector3(x=vx, y=0.0, z=0.0), angular=Vector3(x=0.0, y=0.0, z=wz)),
-        )
-        yield Stamped("/rrl/action", ns_k, Int8(data=action))
-        yield Stamped("/rrl/action_name", ns_k, String(data=ACTION_NAMES[action]))
-        yield Stamped("/rrl/r_internal", ns_k, Float32(data=float(cols["r_internal"][k])))
-        yield Stamped("/rrl/prediction", ns_k, Float32(data=float(cols["prediction"][k])))
+        yield Stamped("/cmd_vel", ns_k, ros.twist(*command_velocity(action, car)))
+        yield Stamped("/rrl/action", ns_k, ros.std("Int8", action))
+        yield Stamped("/rrl/action_name", ns_k, ros.std("String", ACTION_NAMES[action]))
+        yield Stamped("/rrl/r_internal", ns_k, ros.std("Float32", float(cols["r_internal"][k])))
+        yield Stamped("/rrl/prediction", ns_k, ros.std("Float32", float(cols["prediction"][k])))
 
         ns_a, ta = stamp(k + 1)
         x, y, yaw = (float(cols[c][k]) for c in ("x", "y", "heading"))
-        yield Stamped(
-            "/tf",
-            ns_a,
-            TFMessage(
-                transforms=[
-                    TransformStamped(
-                        header=header(ta, FRAME_ODOM),
-                        child_frame_id=FRAME_BASE,
-                        transform=Transform(
-                            translation=Vector3(x=x, y=y, z=0.0), rotation=quat(yaw)
-                        ),
-                    )
-                ]
-            ),
-        )
-        if prev is None:  # the pose before the first move is not logged
-            v = w = 0.0
-        else:
-            dx, dy = x - prev[0], y - prev[1]
-            v = (dx * math.cos(prev[2]) + dy * math.sin(prev[2])) / period
-            w = math.remainder(yaw - prev[2], 2 * math.pi) / period
+        yield Stamped("/tf", ns_a, ros.tf(ta, x, y, yaw))
+        v, w = _velocity(prev, (x, y, yaw), period)
         prev = (x, y, yaw)
-        yield Stamped(
-            "/odom",
-            ns_a,
-            Odometry(
-                header=header(ta, FRAME_ODOM),
-                child_frame_id=FRAME_BASE,
-                pose=PoseCov(
-                    pose=Pose(position=Point(x=x, y=y, z=0.0), orientation=quat(yaw)),
-                    covariance=zeros36,
-                ),
-                twist=TwistCov(
-                    twist=Twist(
-                        linear=Vector3(x=v, y=0.0, z=0.0), angular=Vector3(x=0.0, y=0.0, z=w)
-                    ),
-                    covariance=zeros36,
-                ),
-            ),
-        )
-        for name, sc in zip(SONAR_NAMES, sonars, strict=True):
-            yield Stamped(
-                f"/sonar/{name}",
-                ns_a,
-                Range(
-                    header=header(ta, sonar_frame(name)),
-                    radiation_type=Range.ULTRASOUND,
-                    field_of_view=math.radians(float(sc["cone_deg"])),
-                    min_range=float(sc["d_min"]),
-                    max_range=float(sc["d_max"]),
-                    range=float(cols[f"sonar_{name}"][k]),
-                ),
+        yield Stamped("/odom", ns_a, ros.odometry(ta, x, y, yaw, v, w))
+        readings = [float(cols[f"sonar_{name}"][k]) for name in SONAR_NAMES]
+        for name, sc, reading in zip(SONAR_NAMES, sonars, readings, strict=True):
+            yield Stamped(f"/sonar/{name}", ns_a, ros.range(ta, name, sc, reading))
+        fans = [
+            markers.fan(
+                ros.header(ta, sonar_frame(name)),
+                i,
+                reading,
+                float(sc["cone_deg"]),
+                reading < float(sc["d_max"]) - 1e-6,
             )
-        fans = []
-        for i, (name, sc) in enumerate(zip(SONAR_NAMES, sonars, strict=True)):
-            reading = float(cols[f"sonar_{name}"][k])
-            heard = reading < float(sc["d_max"]) - 1e-6
-            fans.append(
-                markers.fan(header(ta, sonar_frame(name)), i, reading, float(sc["cone_deg"]), heard)
-            )
-        yield Stamped("/sonar/cones", ns_a, MarkerArray(markers=fans))
+            for i, (name, sc, reading) in enumerate(zip(SONAR_NAMES, sonars, readings, strict=True))
+        ]
+        yield Stamped("/sonar/cones", ns_a, ros.marker_array(fans))
         for which in ("front", "rear"):
-            yield Stamped(f"/bumper/{which}", ns_a, Bool(data=bool(cols[f"bumper_{which}"][k])))
-        yield Stamped("/rrl/hit", ns_a, Bool(data=bool(cols["hit"][k])))
-        yield Stamped("/rrl/reward", ns_a, Float32(data=float(cols["reward"][k])))
+            pressed = bool(cols[f"bumper_{which}"][k])
+            yield Stamped(f"/bumper/{which}", ns_a, ros.std("Bool", pressed))
+        yield Stamped("/rrl/hit", ns_a, ros.std("Bool", bool(cols["hit"][k])))
+        yield Stamped("/rrl/reward", ns_a, ros.std("Float32", float(cols["reward"][k])))
+
+
+def _velocity(
+    prev: tuple[float, float, float] | None, now: tuple[float, float, float], period: float
+) -> tuple[float, float]:
+    """The car's speed along its heading and its yaw rate over the step from ``prev``
+    (zero for the first step: the pose before the first move is not logged)."""
+    if prev is None:
+        return 0.0, 0.0
+    dx, dy = now[0] - prev[0], now[1] - prev[1]
+    v = (dx * math.cos(prev[2]) + dy * math.sin(prev[2])) / period
+    return v, math.remainder(now[2] - prev[2], 2 * math.pi) / period
 
 
 def write_mcap(
