@@ -46,3 +46,14 @@ def test_lasting_competence_is_what_the_readme_says() -> None:
     # step where the window no longer holds both, 150 + 100
     assert analysis.lasting_competence(metrics([150, 160])) == 250
     assert analysis.lasting_competence(metrics([398, 399])) is None  # does not end so
+
+
+def test_the_readmes_demonstration_snippet_prints_what_it_says() -> None:
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    (snippet,) = [b for b in blocks if "demonstration__source" in b]
+    said = re.search(r"print\(.*\)\s+#\s*(\d+):", snippet)
+    assert said is not None
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(snippet, {})
+    assert out.getvalue().split() == [said.group(1)]
