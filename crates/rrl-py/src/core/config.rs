@@ -200,3 +200,26 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_config, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)
 }
+
+/// A size given to `Network(...)` (`n_inputs`, ...): an integer ≥ 1, `default` when
+/// not given.
+pub(crate) fn size(
+    py: Python<'_>,
+    name: &str,
+    v: Option<&Bound<'_, PyAny>>,
+    default: usize,
+) -> PyResult<usize> {
+    let Some(v) = v else { return Ok(default) };
+    integer::<usize>(v).map_err(|what| {
+        let what = if what == "out of range" {
+            "must be an integer >= 1"
+        } else {
+            what
+        };
+        raise(
+            py,
+            Kind::InvalidConfig,
+            format!("invalid parameter `{name}`: {what}, got {v}"),
+        )
+    })
+}

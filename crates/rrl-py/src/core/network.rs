@@ -1,12 +1,13 @@
 //! `rrl.Network`: the learning controller, one step at a time.
 
-use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rrl_core::{Network, NetworkConfig};
 
 use crate::core::config;
-use crate::core::state;
+use crate::core::inputs::{self, reward_of};
+use crate::core::state::{self, array_of};
 use crate::error::{IntoPyResult, Kind, io_kind, raise, to_py};
 
 /// The learning controller of MODEL.md §1: `Network(n_inputs=22, n_features=250,
@@ -39,97 +40,11 @@ impl PyNetwork {
             }
         }
         let mut buf = core::mem::take(&mut self.buf);
-        buf.clear();
-        let read = inputs_f64(py, inputs).and_then(|xs| {
-            // A finite value beyond f32's range would read as infinite after the cast.
-            if let Some(index) = xs.iter().position(|&x| beyond_f32(x)) {
-                return Err(to_py(rrl_core::Error::InputTooLarge { index }));
-            }
-            buf.try_reserve(xs.len())
-                .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "inputs" }))?;
-            buf.extend(xs.iter().map(|&x| x as f32));
-            Ok(())
-        });
+        let read = inputs::read_into(py, inputs, &mut buf);
         let out = read.and_then(|()| f(&mut self.inner, &buf));
         self.buf = buf;
         out
     }
-}
-
-/// The inputs as f64: a 1-D numpy array of integers, floats or bools (bools only 0 or
-/// 1), or a sequence of Python numbers; anything else (datetimes, complex numbers,
-/// strings, objects) is `InvalidInput`.
-fn inputs_f64(py: Python<'_>, inputs: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    let not_numbers = |what: String| raise(py, Kind::InvalidInput, what);
-    let Ok(arr) = inputs.cast::<PyUntypedArray>() else {
-        return inputs
-            .extract::<Vec<f64>>()
-            .map_err(|_| not_numbers("inputs must be a 1-D sequence of numbers".to_string()));
-    };
-    if arr.ndim() != 1 {
-        let msg = format!("inputs must be 1-D, got shape {:?}", arr.shape());
-        return Err(raise(py, Kind::ShapeMismatch, msg));
-    }
-    let dtype = arr.dtype();
-    let kind: char = dtype.getattr("kind")?.extract()?;
-    if !matches!(kind, 'f' | 'i' | 'u' | 'b') {
-        let msg = format!("inputs must be numbers (int, float or bool), got dtype {dtype}");
-        return Err(not_numbers(msg));
-    }
-    if kind == 'b' {
-        let bytes = inputs.call_method1("view", ("uint8",))?;
-        let bytes = bytes.cast::<PyArray1<u8>>()?.try_readonly()?;
-        if bytes.as_array().iter().any(|&b| b > 1) {
-            return Err(not_numbers(
-                "a bool input holds a byte other than 0 or 1".into(),
-            ));
-        }
-    }
-    let as_f64 = inputs.call_method1("astype", ("float64",))?;
-    let arr = as_f64.cast::<PyArray1<f64>>()?.try_readonly()?;
-    Ok(arr.as_array().iter().copied().collect())
-}
-
-/// A reward from Python: `None` (no reinforcement), or a real number (not a bool, a
-/// string or an object without `__float__`). A finite value beyond f32's range (1e300)
-/// is too large, not "infinite" as its f32 conversion would make it.
-fn reward_of(py: Python<'_>, reward: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f32>> {
-    let Some(r) = reward.filter(|r| !r.is_none()) else {
-        return Ok(None);
-    };
-    let x = config::real(r).map_err(|_| {
-        let tname = r
-            .get_type()
-            .name()
-            .map_or_else(|_| "?".into(), |n| n.to_string());
-        raise(
-            py,
-            Kind::InvalidInput,
-            format!("reward must be a number or None, got {tname}"),
-        )
-    })?;
-    if beyond_f32(x) {
-        return Err(to_py(rrl_core::Error::RewardTooLarge));
-    }
-    Ok(Some(x as f32))
-}
-
-/// Finite, but infinite as an f32: too large, not "NaN or infinite".
-fn beyond_f32(x: f64) -> bool {
-    x.is_finite() && (x as f32).is_infinite()
-}
-
-/// A copy of `v` as a numpy array, or `TooLarge` (numpy's own allocation of a large
-/// array would panic inside the bindings instead).
-pub(crate) fn array_of<'py, T: numpy::Element + Clone>(
-    py: Python<'py>,
-    v: &[T],
-) -> PyResult<Bound<'py, PyArray1<T>>> {
-    let mut copy = Vec::new();
-    copy.try_reserve_exact(v.len())
-        .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "n_features" }))?;
-    copy.extend_from_slice(v);
-    Ok(PyArray1::from_vec(py, copy))
 }
 
 #[pymethods]
@@ -147,35 +62,11 @@ impl PyNetwork {
         seed: Option<&Bound<'_, PyAny>>,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let size = |name: &str, v: Option<&Bound<'_, PyAny>>, default: usize| {
-            let Some(v) = v else { return Ok(default) };
-            config::integer::<usize>(v).map_err(|what| {
-                let what = if what == "out of range" {
-                    "must be an integer >= 1"
-                } else {
-                    what
-                };
-                raise(
-                    py,
-                    Kind::InvalidConfig,
-                    format!("invalid parameter `{name}`: {what}, got {v}"),
-                )
-            })
-        };
-        let seed = match seed {
-            None => 0,
-            Some(s) => config::integer::<u64>(s).map_err(|what| {
-                raise(
-                    py,
-                    Kind::InvalidConfig,
-                    format!("invalid `seed`: must be an integer in [0, 2^64) ({what}), got {s}"),
-                )
-            })?,
-        };
+        let seed = config::seed(py, "seed", seed)?.unwrap_or(0);
         let (ni, nf, na) = (
-            size("n_inputs", n_inputs, 22)?,
-            size("n_features", n_features, 250)?,
-            size("n_actions", n_actions, 6)?,
+            config::size(py, "n_inputs", n_inputs, 22)?,
+            config::size(py, "n_features", n_features, 250)?,
+            config::size(py, "n_actions", n_actions, 6)?,
         );
         let cfg = config::from_kwargs(py, NetworkConfig::with_sizes(ni, nf, na), params)?;
         let inner = Network::new(cfg, seed).py()?;

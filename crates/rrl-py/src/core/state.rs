@@ -3,13 +3,12 @@
 //! Every key is checked for presence, dtype and shape here and named in the error;
 //! the invariants (masks, sums, signs) are checked by `rrl_core::NetworkState::validate`.
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 use rrl_core::{NetworkConfig, NetworkState};
 
-use crate::core::network::array_of;
 use crate::error::{Kind, raise, to_py};
 
 /// MODEL.md §1.1's keys, in its order.
@@ -245,4 +244,17 @@ fn scalar<'py, T: for<'a> FromPyObject<'a, 'py>>(
             format!("state key `{key}` has the wrong type"),
         )
     })
+}
+
+/// A copy of `v` as a numpy array, or `TooLarge` (numpy's own allocation of a large
+/// array would panic inside the bindings instead).
+pub(crate) fn array_of<'py, T: numpy::Element + Clone>(
+    py: Python<'py>,
+    v: &[T],
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let mut copy = Vec::new();
+    copy.try_reserve_exact(v.len())
+        .map_err(|_| to_py(rrl_core::Error::TooLarge { what: "n_features" }))?;
+    copy.extend_from_slice(v);
+    Ok(PyArray1::from_vec(py, copy))
 }
