@@ -1,8 +1,10 @@
 //! Bindings of rrl-sim, one file per module they bind: `arena` (`Arena`, families),
 //! `car_config` (the sim's `config`: `CarConfig` and the coding as keywords), `coding`,
-//! `teacher`, `world` with `reading`, `vec_world`, `render` and `closed_loop`.
+//! `teacher`, `world` with `reading`, `vec_world` with `batch` (its per-world arrays),
+//! `render` and `closed_loop`.
 
 pub(crate) mod arena;
+pub(crate) mod batch;
 pub(crate) mod car_config;
 pub(crate) mod closed_loop;
 pub(crate) mod coding;

@@ -1,14 +1,15 @@
 //! `rrl.VecWorld`: N worlds stepped in one call with the GIL released (for vector envs).
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrl_sim::{Coding, N_SONARS, StepOutcome, VecWorld};
 
 use crate::core::config;
 use crate::error::{IntoPyResult, Kind, raise, sim_to_py};
+use crate::sim::batch::{self, fill_rows, shape_error};
 use crate::sim::teacher::{PyTeacher, r_to_f64};
-use crate::sim::world::{N_RAW, PyWorld, action_of, raw_into};
+use crate::sim::world::{N_RAW, PyWorld, raw_into};
 
 /// `VecWorld(num_worlds, arena="room", seed=0, **config)`: `num_worlds` independent
 /// worlds on one arena and config (the keywords of `World`); world `i` is seeded
@@ -33,61 +34,6 @@ fn still(w: &rrl_sim::World) -> StepOutcome {
         hit: reading.hit(),
         distance_moved: 0.0,
     }
-}
-
-fn shape_error(py: Python<'_>, name: &str, expected: &[usize], got: &[usize]) -> PyErr {
-    let msg = format!("`{name}` must be an array of shape {expected:?}, got {got:?}");
-    raise(py, Kind::ShapeMismatch, msg)
-}
-
-/// A float32 `(n, width)` array from Python, of any memory order; anything else is
-/// `ShapeMismatch`.
-fn out_array<'py>(
-    py: Python<'py>,
-    name: &str,
-    out: &Bound<'py, PyAny>,
-    n: usize,
-    width: usize,
-) -> PyResult<Bound<'py, PyArray2<f32>>> {
-    match out.cast::<PyArray2<f32>>() {
-        Ok(a) if a.shape() == [n, width] => Ok(a.clone()),
-        Ok(a) => Err(shape_error(py, name, &[n, width], a.shape())),
-        Err(_) => {
-            let msg = format!("`{name}` must be a float32 array of shape [{n}, {width}]");
-            Err(raise(py, Kind::ShapeMismatch, msg))
-        }
-    }
-}
-
-/// Fills `out`, a float32 `(n, width)` array, row `i` from `f(i, row)`: in place when
-/// it is C-contiguous, else through its logical indices (a Fortran-ordered or strided
-/// array's memory is not row after row).
-fn fill_rows(
-    py: Python<'_>,
-    name: &str,
-    out: &Bound<'_, PyAny>,
-    n: usize,
-    width: usize,
-    mut f: impl FnMut(usize, &mut [f32]) -> PyResult<()>,
-) -> PyResult<()> {
-    let out = out_array(py, name, out, n, width)?;
-    let contiguous = out.is_c_contiguous();
-    let mut rw = out.try_readwrite()?;
-    if contiguous && let Ok(slice) = rw.as_slice_mut() {
-        for (i, row) in slice.chunks_exact_mut(width).enumerate() {
-            f(i, row)?;
-        }
-        return Ok(());
-    }
-    let mut row = vec![0.0f32; width];
-    let mut view = rw.as_array_mut();
-    for i in 0..n {
-        f(i, &mut row)?;
-        for (dst, &src) in view.row_mut(i).iter_mut().zip(&row) {
-            *dst = src;
-        }
-    }
-    Ok(())
 }
 
 /// An empty `Vec` with room for `n`, or `TooLarge` naming `num_worlds`.
@@ -219,7 +165,7 @@ impl PyVecWorld {
             Some(a) => self.active.copy_from_slice(&a),
             None => self.active.iter_mut().for_each(|a| *a = true),
         }
-        self.read_actions(py, actions)?;
+        batch::read_actions(py, actions, &self.active, &mut self.actions)?;
         // Nothing below is refused for its arguments: the worlds move from here on.
         for (i, _) in reset.iter().flatten().enumerate().filter(|(_, r)| **r) {
             let w = &mut self.inner.worlds_mut()[i];
@@ -308,39 +254,6 @@ impl PyVecWorld {
 }
 
 impl PyVecWorld {
-    /// Checks and stores the actions of the active worlds (0 for the others); an int64
-    /// array is read without a per-element Python call.
-    fn read_actions(&mut self, py: Python<'_>, actions: &Bound<'_, PyAny>) -> PyResult<()> {
-        let n = self.inner.len();
-        let check = |a: i64| match usize::try_from(a) {
-            Ok(a) if a < rrl_sim::N_ACTIONS => Ok(a),
-            _ => {
-                let msg =
-                    format!("invalid action {a}: actions are 0 LF, 1 SF, 2 RF, 3 LR, 4 SR, 5 RR");
-                Err(raise(py, Kind::InvalidAction, msg))
-            }
-        };
-        if let Ok(arr) = actions.cast::<PyArray1<i64>>() {
-            let ro = arr.try_readonly()?;
-            let view = ro.as_array();
-            if view.len() != n {
-                return Err(shape_error(py, "actions", &[n], &[view.len()]));
-            }
-            for ((slot, a), on) in self.actions.iter_mut().zip(view.iter()).zip(&self.active) {
-                *slot = if *on { check(*a)? } else { 0 };
-            }
-            return Ok(());
-        }
-        let items: Vec<Bound<'_, PyAny>> = actions.try_iter()?.collect::<PyResult<_>>()?;
-        if items.len() != n {
-            return Err(shape_error(py, "actions", &[n], &[items.len()]));
-        }
-        for ((slot, item), on) in self.actions.iter_mut().zip(&items).zip(&self.active) {
-            *slot = if *on { action_of(py, item)? } else { 0 };
-        }
-        Ok(())
-    }
-
     /// World `index`, if it exists.
     pub fn world_ref(&self, index: usize) -> Option<&rrl_sim::World> {
         self.inner.worlds().get(index)
