@@ -45,17 +45,21 @@ WINDOW = 50
 N_SEEDS = 10
 
 
-def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
-    """One run: arena (``room`` or a family), seed, demonstrated steps, overrides."""
-    arena, seed, demo, extra = args
-    over: dict[str, Any] = {"seed": seed, "steps": STEPS}
+def _overrides(
+    arena: str, seed: int, steps: int, demo: int, extra: dict[str, Any]
+) -> dict[str, Any]:
+    """``rrl.run``'s overrides: ``steps`` steps in ``room`` or arena ``seed`` of a
+    family, wander driving the first ``demo``."""
+    over: dict[str, Any] = {"seed": seed, "steps": steps}
     if arena != "room":
         over.update(arena__family=arena, arena__seed=seed)
     if demo > 0:
         over.update({"demonstration__source": "wander", "demonstration__steps": demo, **extra})
-    r = rrl.run("exploration", **over)
-    m = r.metrics
-    world_arena = rrl._rrl.Arena.load(r.config.arena_spec())
+    return over
+
+
+def _measures(m: Any, world_arena: Any, arena: str, seed: int, demo: int) -> dict[str, Any]:
+    """One run's numbers: final reward, coverage, late hits, the reward curve."""
     reward = m["reward"].to_numpy()
     return {
         "arena": arena,
@@ -66,6 +70,14 @@ def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
         "hits_last_100": int(m["hit"].tail(100).sum()),
         "curve": [float(x) for x in reward.reshape(-1, WINDOW).mean(axis=1)],
     }
+
+
+def one(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
+    """One run: arena (``room`` or a family), seed, demonstrated steps, overrides."""
+    arena, seed, demo, extra = args
+    r = rrl.run("exploration", **_overrides(arena, seed, STEPS, demo, extra))
+    world_arena = rrl._rrl.Arena.load(r.config.arena_spec())
+    return _measures(r.metrics, world_arena, arena, seed, demo)
 
 
 def one_bc_ppo(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
@@ -74,24 +86,10 @@ def one_bc_ppo(args: tuple[str, int, int, dict[str, Any]]) -> dict[str, Any]:
     from rrl.baselines.bc_ppo import bc_ppo
 
     arena, seed, demo, _ = args
-    over: dict[str, Any] = {"seed": seed, "steps": max(demo, 1)}
-    if arena != "room":
-        over.update(arena__family=arena, arena__seed=seed)
-    if demo > 0:
-        over.update(demonstration__source="wander", demonstration__steps=demo)
-    drive = rrl.run("exploration", **over)
+    drive = rrl.run("exploration", **_overrides(arena, seed, max(demo, 1), demo, {}))
     world_arena = rrl._rrl.Arena.load(drive.config.arena_spec())
     m = bc_ppo(world_arena, "exploration", STEPS, seed, drive.metrics.head(demo))
-    reward = m["reward"].to_numpy()
-    return {
-        "arena": arena,
-        "seed": seed,
-        "demonstrated": demo,
-        "final_reward": float(reward[-300:].mean()),
-        "coverage": float(analysis.coverage(m, world_arena, last=500)),
-        "hits_last_100": int(m["hit"].tail(100).sum()),
-        "curve": [float(x) for x in reward.reshape(-1, WINDOW).mean(axis=1)],
-    }
+    return _measures(m, world_arena, arena, seed, demo)
 
 
 def summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
