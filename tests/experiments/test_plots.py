@@ -585,3 +585,20 @@ def test_the_animation_names_its_run_and_keys_the_car(
     assert words[1].startswith("yellow: the car") and "red: a hit" in words[1]
     title = made[0].axes[0].get_title()
     assert any(f"({d})" in title for d in rrl.ACTION_DESCRIPTIONS)  # the action spelled out
+
+
+def test_panels_of_different_seed_counts_say_so_in_the_legend() -> None:
+    # One panel of 2 seeds beside one of 3: "median of 3 seeds" would misstate the first.
+    data = pd.concat(
+        [_run(s, variant="teacher.policy=policy1") for s in range(2)]
+        + [_run(s, variant="teacher.policy=policy3b") for s in range(3)],
+        ignore_index=True,
+    )
+    t = _texts(plots.reinforcement_curves(data, window=20))
+    assert t["legend_titles"] == [
+        "R, R': trailing mean of 20 steps, median of 2-3 seeds (per panel); "
+        "hits: mean of 2-3 seeds (per panel)"
+    ]
+    fig = plots.action_frequencies(data, window=20)
+    seen = _texts(fig)["legend_titles"] + [t.get_text() for t in fig.texts]
+    assert any("mean of 2-3 seeds (per panel)" in s for s in seen), seen

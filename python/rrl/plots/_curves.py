@@ -78,6 +78,7 @@ def reinforcement_curves(
         ("r_internal", "internal R'", _INTERNAL_COLOUR),
     ]
     n_runs = 1
+    counts: list[int] = []
     staged = False
     most = 0.0  # the most hits in a window, over every panel (they share the y axis)
     step = 2 if with_hits else 1
@@ -90,6 +91,7 @@ def reinforcement_curves(
                 continue
             smooth = _trailing_mean(_per_run(sub, column), window)
             n_runs = max(n_runs, smooth.shape[1])
+            counts.append(int(smooth.shape[1]))
             centre = smooth.median(axis=1) if stat == "median" else smooth.mean(axis=1)
             top.plot(smooth.index, centre, color=colour, lw=1.6, label=name)
             if smooth.shape[1] > 1:
@@ -146,9 +148,10 @@ def reinforcement_curves(
         handles.append(Line2D([], [], color="0.6", lw=0.8, ls=":", label="teacher changes"))
     note = f"R, R': trailing mean of {window} steps"
     if n_runs > 1:
-        note += f", {stat} of {n_runs} seeds"
+        seeds = _seed_counts(counts)
+        note += f", {stat} of {seeds}"
         if with_hits:
-            note += f"; hits: mean of {n_runs} seeds"
+            note += f"; hits: mean of {seeds}"
     fig.legend(
         handles=handles,
         loc="outside lower center",
@@ -250,8 +253,9 @@ def action_frequencies(
         ax.set_xlabel("control step")
         ax.set_title(variant_title(label) if label else "share of each action", fontsize=10)
     fig.axes[0].set_ylabel(f"share of the last {window} steps")
-    n_runs = max(_per_run(sub, "action").shape[1] for _, sub in panels)
-    note = f"trailing {window} steps" + (f", mean of {n_runs} seeds" if n_runs > 1 else "")
+    counts = [int(_per_run(sub, "action").shape[1]) for _, sub in panels]
+    n_runs = max(counts)
+    note = f"trailing {window} steps" + (f", mean of {_seed_counts(counts)}" if n_runs > 1 else "")
     handles, labels = fig.axes[-1].get_legend_handles_labels()
     fig.legend(
         handles[::-1],
@@ -275,3 +279,10 @@ def _bin_rows(g: FloatArray, max_rows: int) -> FloatArray:
     counts = np.diff(np.append(starts, len(g)))
     means: FloatArray = np.add.reduceat(g, starts, axis=0) / counts[:, None]
     return means
+
+
+def _seed_counts(counts: list[int]) -> str:
+    """``40 seeds``, or ``20-40 seeds (per panel)`` when the panels hold different
+    numbers of runs."""
+    low, high = min(counts, default=1), max(counts, default=1)
+    return f"{high} seeds" if low == high else f"{low}-{high} seeds (per panel)"
