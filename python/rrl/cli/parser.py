@@ -259,9 +259,10 @@ def parser() -> argparse.ArgumentParser:
         "seeds with one preset and writes a report (report.md, claims.json, figures) "
         "that sets every result beside the paper's and says whether it is matched. "
         "--full runs the whole study behind docs/RESULTS.md instead: both presets, the "
-        "ablations, a sensitivity sweep, every arena and the baselines (hours on two "
-        "cores). Everything goes under runs/ unless --out or --doc say otherwise; a "
-        "second call resumes. A progress bar counts the runs on a terminal.",
+        "ablations, a sensitivity sweep, every arena and the baselines (7720 runs: "
+        "about half an hour on two cores with the sb3 extra). Everything goes under "
+        "runs/ unless --out or --doc say otherwise; a second call resumes. A progress "
+        "bar counts the runs on a terminal.",
     )
     rp.add_argument(
         "--out", default="runs/reproduce", help="report folder (default runs/reproduce)"
