@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
-use rrl_sim::{Arena, Layer, RandomArenaParams, Shape, Start};
+use pyo3::types::PyList;
+use rrl_sim::{Arena, RandomArenaParams};
 
 use crate::error::{IntoPyResult, Kind, raise, sim_to_py_in};
+use crate::sim::arena_items::{self, pair};
 
 /// An arena: `Arena.builtin("lab")`, `Arena.from_file(path)`, `Arena.from_toml(text)`,
 /// `Arena.random(seed)`, `Arena.family("maze", seed)` or `Arena.load(name_or_path)`.
@@ -16,18 +17,6 @@ use crate::error::{IntoPyResult, Kind, raise, sim_to_py_in};
 #[derive(Clone)]
 pub struct PyArena {
     pub(crate) inner: Arena,
-}
-
-fn layer_name(l: Layer) -> &'static str {
-    match l {
-        Layer::Floor => "floor",
-        Layer::Tall => "tall",
-        Layer::Both => "both",
-    }
-}
-
-fn pair(p: [f32; 2]) -> (f32, f32) {
-    (p[0], p[1])
 }
 
 fn from_file(path: PathBuf) -> PyResult<Arena> {
@@ -197,59 +186,13 @@ impl PyArena {
     /// The obstacles as dicts: `shape` (`segment`, `box`, `circle`), `layer`, and the
     /// shape's geometry (m, rad).
     fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for o in &self.inner.obstacles {
-            let d = PyDict::new(py);
-            d.set_item("layer", layer_name(o.layer))?;
-            match o.shape {
-                Shape::Segment { a, b } => {
-                    d.set_item("shape", "segment")?;
-                    d.set_item("a", pair(a))?;
-                    d.set_item("b", pair(b))?;
-                }
-                Shape::Box {
-                    center,
-                    half_extents,
-                    rotation,
-                } => {
-                    d.set_item("shape", "box")?;
-                    d.set_item("center", pair(center))?;
-                    d.set_item("half_extents", pair(half_extents))?;
-                    d.set_item("rotation", rotation)?;
-                }
-                Shape::Circle { center, radius } => {
-                    d.set_item("shape", "circle")?;
-                    d.set_item("center", pair(center))?;
-                    d.set_item("radius", radius)?;
-                }
-            }
-            out.append(d)?;
-        }
-        Ok(out)
+        arena_items::obstacles(py, &self.inner.obstacles)
     }
 
     /// The starts as dicts: `{"pose": (x, y, heading)}` or
     /// `{"min": .., "max": .., "heading": (lo, hi)}` (m, rad).
     fn starts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for s in &self.inner.starts {
-            let d = PyDict::new(py);
-            match *s {
-                Start::Pose(p) => d.set_item("pose", (p.x, p.y, p.heading))?,
-                Start::Region {
-                    min,
-                    max,
-                    heading_min,
-                    heading_max,
-                } => {
-                    d.set_item("min", pair(min))?;
-                    d.set_item("max", pair(max))?;
-                    d.set_item("heading", (heading_min, heading_max))?;
-                }
-            }
-            out.append(d)?;
-        }
-        Ok(out)
+        arena_items::starts(py, &self.inner.starts)
     }
 
     /// True when the point (m) lies inside a floor-level obstacle.
