@@ -27,7 +27,6 @@ def demonstration_curves(ours: dict[str, Any], theirs: dict[str, Any], path: Pat
     FigureCanvasAgg(fig)
     fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
     colours = {"0": "C0", "100": "C1", "300": "C2", "1000": "0.35"}
-    x = None
     for ax, arena in zip(fig.axes[: len(arenas)], arenas, strict=True):
         for d in DEMOS:
             for res, style, who in ((ours, "-", "rrl"), (theirs, "--", "BC + PPO")):
@@ -38,7 +37,7 @@ def demonstration_curves(ours: dict[str, Any], theirs: dict[str, Any], path: Pat
                 x = (np.arange(curve.size) + 1) * WINDOW
                 label = "wander alone" if d == "1000" else f"{who}, {d} demonstrated"
                 ax.plot(x, curve, style, color=colours[d], lw=1.4, label=label)
-            if d != "1000":
+            if d not in ("0", "1000"):
                 ax.axvline(int(d), color=colours[d], lw=0.6, alpha=0.5)
         ax.axhline(0.0, color="0.6", lw=0.6)
         ax.set_title(arena)

@@ -55,10 +55,6 @@ def _results_table(ours: Result, theirs: Result) -> str:
             if d in other:
                 row[f"BC + PPO, {d}"] = _cell(other[d])
         rows.append(row)
-    return markdown_rows(rows)
-
-
-def markdown_rows(rows: list[dict[str, str]]) -> str:
     return markdown(pd.DataFrame(rows))
 
 
@@ -76,7 +72,7 @@ def _steps_table(ours: Result, theirs: Result) -> str:
             row[f"{d} demonstrated: reward"] = f"{level:+.3f}"
             row[f"{d}: rrl / BC + PPO"] = f"{_steps(sa)} / {_steps(sb)}"
         rows.append(row)
-    return markdown_rows(rows)
+    return markdown(pd.DataFrame(rows))
 
 
 def _steps(n: int | None) -> str:
@@ -120,28 +116,36 @@ docs/RESULTS.md` (this section and its figure, from the two result files).
 """
 
 
-def replace_section(doc: str, text: str) -> str:
-    """``doc`` with its section under :data:`HEADING` replaced by ``text`` (up to the
-    next ``## `` heading), or ``text`` put before its "## Commands" section."""
-    lines = doc.splitlines(keepends=True)
+def _span(lines: list[str]) -> tuple[int, int] | None:
+    """Where the section under :data:`HEADING` lies in ``lines``: from its heading up to
+    the next ``## `` heading (or the end); ``None`` when there is none."""
     starts = [i for i, line in enumerate(lines) if line.rstrip("\n") == HEADING]
+    if not starts:
+        return None
+    i = starts[0]
+    j = next((k for k in range(i + 1, len(lines)) if lines[k].startswith("## ")), len(lines))
+    return i, j
+
+
+def replace_section(doc: str, text: str) -> str:
+    """``doc`` with its section under :data:`HEADING` replaced by ``text``, or ``text``
+    put before its "## Commands" section."""
+    lines = doc.splitlines(keepends=True)
     block = text if text.endswith("\n") else text + "\n"
-    if starts:
-        i = starts[0]
-        j = next((k for k in range(i + 1, len(lines)) if lines[k].startswith("## ")), len(lines))
-        return "".join(lines[:i]) + block + "\n" + "".join(lines[j:])
-    commands = [i for i, line in enumerate(lines) if line.rstrip("\n") == "## Commands"]
-    at = commands[0] if commands else len(lines)
-    return "".join(lines[:at]) + block + "\n" + "".join(lines[at:])
+    span = _span(lines)
+    if span is None:
+        commands = [i for i, line in enumerate(lines) if line.rstrip("\n") == "## Commands"]
+        at = commands[0] if commands else len(lines)
+        span = (at, at)
+    i, j = span
+    return "".join(lines[:i]) + block + "\n" + "".join(lines[j:])
 
 
 def kept_section(old_doc: str) -> str | None:
     """The section under :data:`HEADING` of ``old_doc`` (``rrl reproduce --full`` keeps
     it: its runs are ``benches/demonstration.py``'s, not the study's)."""
     lines = old_doc.splitlines(keepends=True)
-    starts = [i for i, line in enumerate(lines) if line.rstrip("\n") == HEADING]
-    if not starts:
+    span = _span(lines)
+    if span is None:
         return None
-    i = starts[0]
-    j = next((k for k in range(i + 1, len(lines)) if lines[k].startswith("## ")), len(lines))
-    return "".join(lines[i:j]).rstrip("\n") + "\n"
+    return "".join(lines[span[0] : span[1]]).rstrip("\n") + "\n"
