@@ -7,10 +7,12 @@ through the same 2000 actions from Python (``World.step``, which includes one Py
 call per step, so it overstates the simulator a little), and ``World.encode`` too.
 
     RRL_KERNEL=avx2 python benches/closed_loop_share.py
+    python benches/closed_loop_share.py --preset paper   # Appendix D's 250 features
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import time
@@ -25,11 +27,15 @@ CONFIG = "experiments/collision.toml"
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--preset", help="network preset (default: the config's, robust)")
+    preset = ap.parse_args().preset
+    over = {} if preset is None else {"preset": preset}
     walls, sims = [], []
     for _ in range(ROUNDS):
-        run = rrl.run(CONFIG)
+        run = rrl.run(CONFIG, **over)
         walls.append(run.wall_time)
-        cfg = load_config(CONFIG)
+        cfg = load_config(CONFIG, **over)
         world = _rrl.World(cfg.arena_spec(), seed=world_seed(cfg.seed), **cfg.car.keywords())
         actions = [int(a) for a in run.metrics["action"]]
         t0 = time.perf_counter()

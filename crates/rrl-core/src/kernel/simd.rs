@@ -19,7 +19,9 @@
 pub(crate) enum Kernel {
     /// The build's baseline (SSE2 on x86-64), and every other architecture.
     Portable,
-    /// x86-64 with AVX2 (8 lanes).
+    /// x86-64 with AVX2 (8 lanes), and the bit-manipulation sets every AVX2 CPU has
+    /// (BMI1, BMI2, LZCNT, POPCNT: integer instructions only, used by the active list's
+    /// bit counts; no float result depends on them).
     #[cfg(target_arch = "x86_64")]
     Avx2,
     /// x86-64 with AVX-512 F/BW/DQ/VL (16 lanes).
@@ -82,30 +84,47 @@ impl Kernel {
 
     /// The widest kernel this CPU (with `std`) or this build (without) supports.
     fn widest() -> Self {
+        // The AVX-512 kernel offers the AVX2 one too (`RRL_KERNEL=avx2`), so both need
+        // what the AVX2 one is compiled for.
         #[cfg(all(target_arch = "x86_64", feature = "std"))]
         {
-            if std::is_x86_feature_detected!("avx512f")
+            let avx2 = std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("bmi1")
+                && std::is_x86_feature_detected!("bmi2")
+                && std::is_x86_feature_detected!("lzcnt")
+                && std::is_x86_feature_detected!("popcnt");
+            if avx2
+                && std::is_x86_feature_detected!("avx512f")
                 && std::is_x86_feature_detected!("avx512bw")
                 && std::is_x86_feature_detected!("avx512dq")
                 && std::is_x86_feature_detected!("avx512vl")
             {
                 return Kernel::Avx512;
             }
-            if std::is_x86_feature_detected!("avx2") {
+            if avx2 {
                 return Kernel::Avx2;
             }
         }
         #[cfg(all(target_arch = "x86_64", not(feature = "std")))]
         {
-            if cfg!(all(
-                target_feature = "avx512f",
-                target_feature = "avx512bw",
-                target_feature = "avx512dq",
-                target_feature = "avx512vl"
-            )) {
+            let avx2 = cfg!(all(
+                target_feature = "avx2",
+                target_feature = "bmi1",
+                target_feature = "bmi2",
+                target_feature = "lzcnt",
+                target_feature = "popcnt"
+            ));
+            if avx2
+                && cfg!(all(
+                    target_feature = "avx512f",
+                    target_feature = "avx512bw",
+                    target_feature = "avx512dq",
+                    target_feature = "avx512vl"
+                ))
+            {
                 return Kernel::Avx512;
             }
-            if cfg!(target_feature = "avx2") {
+            if avx2 {
                 return Kernel::Avx2;
             }
         }
@@ -132,7 +151,8 @@ impl Kernel {
         match self {
             Kernel::Portable => body.call(),
             // SAFETY: `Avx2` is only constructed by `detect` after the CPU (or the build)
-            // reported AVX2, so the instructions `avx2` is compiled with exist.
+            // reported AVX2, BMI1, BMI2, LZCNT and POPCNT, so the instructions `avx2` is
+            // compiled with exist.
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx2 => unsafe { avx2(body) },
             // SAFETY: as above, for AVX-512 F/BW/DQ/VL.
@@ -152,7 +172,7 @@ pub(crate) trait Body {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,bmi1,bmi2,lzcnt,popcnt")]
 fn avx2<B: Body>(body: B) -> B::Output {
     body.call()
 }
