@@ -12,9 +12,11 @@
 //! | [`eligibility`] | the traces e and e' (eq. 14-15) and the subnormal floor |
 //! | [`predictor`] | internal reinforcement (eq. 20) and the TD predictor (B.5, B.7, B.8) |
 //! | [`solidification`] | R̄ and the plasticity M (eq. 21-23) |
+//! | [`exp`] | eq. 23's exponential, libm's `expf` without branches (vectorises) |
 
 pub(crate) mod activation;
 pub(crate) mod eligibility;
+pub(crate) mod exp;
 pub(crate) mod hebbian;
 pub(crate) mod lwta;
 pub(crate) mod predictor;

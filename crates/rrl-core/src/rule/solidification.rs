@@ -2,6 +2,8 @@
 //! reinforcement lose plasticity, so what they learned is not overwritten
 //! (MODEL.md §1.2 step 7.3).
 
+use super::exp;
+
 /// Eq. 21-22 for one feature: `R̄_j ← R̄_j + max(R', 0)·g_j`, with `r_pos = max(R', 0)`
 /// (eq. 22's thresh) and `g` the previous step's G_j.
 #[inline(always)]
@@ -13,7 +15,9 @@ pub(crate) fn accumulated(solid: f32, r_pos: f32, g: f32) -> f32 {
 ///
 /// `modulation` caches M. It changes only where R̄ changes (R' > 0 and g_j ≠ 0), so only
 /// those entries are recomputed; the cache equals eq. 23 applied to every j.
-/// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing).
+/// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing). The
+/// active features go eight at a time ([`accumulate_lanes`]), so that eq. 23's
+/// exponential runs as one vector ([`exp::exp_neg`]) instead of eight calls.
 #[inline(always)]
 pub(crate) fn accumulate(
     solid: &mut [f32],
@@ -27,12 +31,60 @@ pub(crate) fn accumulate(
     if r_pos == 0.0 {
         return; // R̄ += 0·g changes nothing
     }
-    for &j in act_prev {
+    let (lanes, tail) = act_prev.as_chunks::<LANES>();
+    for js in lanes {
+        accumulate_lanes(solid, modulation, g_prev, js, r_pos, accum_rate);
+    }
+    for &j in tail {
         let j = j as usize;
         let before = solid[j];
         solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
         if solid[j] != before {
             modulation[j] = plasticity(solid[j], accum_rate); // unchanged R̄, unchanged M
+        }
+    }
+}
+
+/// Active features taken together by [`accumulate`].
+const LANES: usize = 8;
+
+/// [`accumulate`] for eight distinct active features `js`: eq. 21-22 for each, then
+/// eq. 23 for all eight at once where any R̄ changed and is not past the floor (the
+/// same values as [`plasticity`], lane by lane; tested).
+#[inline(always)]
+fn accumulate_lanes(
+    solid: &mut [f32],
+    modulation: &mut [f32],
+    g_prev: &[f32],
+    js: &[u32; LANES],
+    r_pos: f32,
+    accum_rate: f32,
+) {
+    let (mut x, mut changed) = ([0.0f32; LANES], [false; LANES]);
+    for ((&j, x), changed) in js.iter().zip(&mut x).zip(&mut changed) {
+        let j = j as usize;
+        let before = solid[j];
+        solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
+        *changed = solid[j] != before;
+        *x = accum_rate * solid[j];
+    }
+    // Past the floor (also +inf: R̄ is finite, the product may not be) M is the floor.
+    let floored = x.map(|x| x > FLOORED_BEYOND);
+    let needs_exp = (0..LANES).any(|l| changed[l] && !floored[l]);
+    let mut m = [MIN_PLASTICITY; LANES];
+    if needs_exp {
+        for ((m, &x), &floored) in m.iter_mut().zip(&x).zip(&floored) {
+            let e = exp::exp_neg(if floored { 0.0 } else { x }); // kept in [0, 70]
+            *m = if floored {
+                MIN_PLASTICITY
+            } else {
+                e.max(MIN_PLASTICITY)
+            };
+        }
+    }
+    for ((&j, &m), &changed) in js.iter().zip(&m).zip(&changed) {
+        if changed {
+            modulation[j as usize] = m;
         }
     }
 }
@@ -76,6 +128,32 @@ mod tests {
         assert_eq!(m[0], libm::expf(-0.05 * 0.2));
         assert_eq!(m[1], libm::expf(-0.05));
         assert_eq!(plasticity(1.0e6, 0.05), MIN_PLASTICITY);
+        // Eight or more active at once give what one at a time does, floor included.
+        let solid0 = [
+            0.0,
+            1e-30,
+            0.2,
+            13.7,
+            69.99,
+            70.0,
+            70.01,
+            1e6,
+            f32::MAX,
+            3.5,
+            0.0,
+        ];
+        let g = [0.5, 1.0, 0.0, 0.25, 1e-3, 0.0, 0.7, 0.1, 0.9, 1.0, 0.0];
+        let act: alloc::vec::Vec<u32> = (0..11).filter(|&j| g[j as usize] != 0.0).collect();
+        for rate in [0.05, 1.0, 1000.0] {
+            let (mut s8, mut m8) = (solid0, [1.0; 11]);
+            accumulate(&mut s8, &mut m8, &g, &act, 0.7, rate);
+            let (mut s1, mut m1) = (solid0, [1.0; 11]);
+            for &j in &act {
+                accumulate(&mut s1, &mut m1, &g, &[j], 0.7, rate);
+            }
+            assert_eq!(s8, s1);
+            assert_eq!(m8.map(f32::to_bits), m1.map(f32::to_bits), "rate {rate}");
+        }
         // The short cut returns what eq. 23 with the floor gives.
         for x in [69.0f32, 69.5, 70.0, 70.001, 80.0, 87.5, 104.0] {
             assert_eq!(
