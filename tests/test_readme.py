@@ -10,15 +10,21 @@ from pathlib import Path
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_the_readmes_gym_loop_shows_what_the_readme_says() -> None:
+def _run_snippet(marker: str, prelude: str = "") -> tuple[str, str]:
+    """The README's one Python block holding ``marker``, and what it prints when run."""
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
-    (loop,) = [b for b in blocks if "print(np.mean(rewards[:100])" in b]
-    said = re.search(r"print\(.*\)\s+#\s*(\S+)\s+(\S+)\s+(\d+)", loop)
-    assert said is not None
+    (snippet,) = [b for b in blocks if marker in b]
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        exec("import numpy as np\nimport rrl\n" + loop, {})
-    first, last, hits = out.getvalue().split()
+        exec(prelude + snippet, {})
+    return snippet, out.getvalue()
+
+
+def test_the_readmes_gym_loop_shows_what_the_readme_says() -> None:
+    loop, printed = _run_snippet("print(np.mean(rewards[:100])", "import numpy as np\nimport rrl\n")
+    said = re.search(r"print\(.*\)\s+#\s*(\S+)\s+(\S+)\s+(\d+)", loop)
+    assert said is not None
+    first, last, hits = printed.split()
     assert f"{float(first):+.2f}" == f"{float(said.group(1)):+.2f}"
     assert f"{float(last):+.2f}" == f"{float(said.group(2)):+.2f}"
     assert int(hits) == int(said.group(3))
@@ -49,11 +55,7 @@ def test_lasting_competence_is_what_the_readme_says() -> None:
 
 
 def test_the_readmes_demonstration_snippet_prints_what_it_says() -> None:
-    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
-    (snippet,) = [b for b in blocks if "demonstration__source" in b]
+    snippet, printed = _run_snippet("demonstration__source")
     said = re.search(r"print\(.*\)\s+#\s*(\d+):", snippet)
     assert said is not None
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(snippet, {})
-    assert out.getvalue().split() == [said.group(1)]
+    assert printed.split() == [said.group(1)]
