@@ -12,6 +12,11 @@
 //! anything else) and add exactly nothing to a sum that starts at +0. So every result
 //! is bit-identical to the dense passes (tested, and by the golden run).
 //!
+//! The features are stored sorted by fan-in (`order`), so that the 16 features of a
+//! block have nearly the same b_j and few slots are padding; every per-feature array
+//! the passes here read or write (Z, G, rates, cut-offs, column sums) is in that
+//! order, position `p` holding feature `order().feature(p)`.
+//!
 //! A lane reads its input through an index. The passes here do that with plain
 //! indexing (LLVM emits a gather); `packed_avx512` does it with a two-register permute
 //! (`vpermt2ps`) when there are at most 32 inputs, which is what makes this layout
@@ -22,6 +27,7 @@ use alloc::vec::Vec;
 
 use crate::kernel::blocks::{load_n, store_n};
 use crate::kernel::learn_scratch::LearnScratch;
+use crate::kernel::order::{self, FeatureOrder};
 use crate::rule::eligibility::{self, Trace};
 use crate::rule::hebbian::{normalize, significant, update};
 use crate::rule::projection::{accumulate, uniform};
@@ -51,8 +57,10 @@ pub(crate) struct Packed {
     slots: Vec<Slot>,
     /// Block `b` is `slots[start[b]..start[b + 1]]`.
     start: Vec<usize>,
-    /// b_j: the real slots of feature j are its first `fan[j]` rows.
+    /// b_j by position: the real slots of position p are its first `fan[p]` rows.
     fan: Vec<u32>,
+    /// Which feature each position holds.
+    order: FeatureOrder,
     n_in: usize,
 }
 
@@ -70,10 +78,11 @@ impl Packed {
             slots: Vec::new(),
             start: memory::filled(0, 1, memory::FEATURES)?,
             fan: memory::filled(0, n_feat, memory::FEATURES)?,
+            order: FeatureOrder::by_fan(&order::fans(mask, n_in)?)?,
             n_in,
         };
         // Exactly the rows needed (pushing would leave up to half the capacity unused).
-        let rows = Self::rows_for(mask, n_in);
+        let rows = Self::rows_for(mask, n_in)?;
         memory::reserve(&mut p.slots, rows, memory::SYNAPSES_IN)?;
         memory::reserve(&mut p.start, nb, memory::FEATURES)?;
         let mut lists: [Vec<u32>; SLOT_FEATURES] = Default::default();
@@ -83,10 +92,11 @@ impl Packed {
         for b in 0..nb {
             for (l, list) in lists.iter_mut().enumerate() {
                 list.clear();
-                let j = b * SLOT_FEATURES + l;
-                if j < n_feat {
+                let at = b * SLOT_FEATURES + l;
+                if at < n_feat {
+                    let j = p.order.feature(at);
                     list.extend((0..n_in as u32).filter(|&i| mask[i as usize * n_feat + j]));
-                    p.fan[j] = list.len() as u32;
+                    p.fan[at] = list.len() as u32;
                 }
             }
             let height = lists.iter().map(Vec::len).max().unwrap_or(0);
@@ -94,7 +104,7 @@ impl Packed {
                 let mut s = EMPTY;
                 for (l, list) in lists.iter().enumerate() {
                     if let Some(&i) = list.get(r) {
-                        let at = i as usize * n_feat + b * SLOT_FEATURES + l;
+                        let at = i as usize * n_feat + p.order.feature(b * SLOT_FEATURES + l);
                         (s.input[l], s.w[l], s.e[l]) = (i, w[at], e[at]);
                     }
                 }
@@ -107,18 +117,24 @@ impl Packed {
     }
 
     /// The rows (slots) the packed layout of `mask` (`[n_in, n_feat]`) takes: the
-    /// largest fan-in of each block of [`SLOT_FEATURES`] features, summed over the blocks.
-    pub(crate) fn rows_for(mask: &[bool], n_in: usize) -> usize {
-        let n_feat = mask.len() / n_in.max(1);
-        let fan_of = |j: usize| (0..n_in).filter(|&i| mask[i * n_feat + j]).count();
-        (0..n_feat.div_ceil(SLOT_FEATURES))
-            .map(|b| {
-                (b * SLOT_FEATURES..n_feat.min(b * SLOT_FEATURES + SLOT_FEATURES))
-                    .map(fan_of)
-                    .max()
-                    .unwrap_or(0)
-            })
-            .sum()
+    /// largest fan-in of each block of [`SLOT_FEATURES`] features in `order`, summed over
+    /// the blocks (with the fans sorted, the first of each block).
+    pub(crate) fn rows_for(mask: &[bool], n_in: usize) -> Result<usize, Error> {
+        let mut fan = order::fans(mask, n_in)?;
+        fan.sort_unstable_by_key(|&b| core::cmp::Reverse(b));
+        Ok(fan.iter().step_by(SLOT_FEATURES).map(|&b| b as usize).sum())
+    }
+
+    /// Which feature each position holds.
+    #[inline(always)]
+    pub(crate) fn order(&self) -> &FeatureOrder {
+        &self.order
+    }
+
+    /// Rows (slots) in all.
+    #[cfg(test)]
+    pub(crate) fn slots(&self) -> usize {
+        self.slots.len()
     }
 
     /// Blocks of [`SLOT_FEATURES`] features.
@@ -144,14 +160,14 @@ impl Packed {
         }
     }
 
-    /// The real slots as `(feature j, input i, slot)`, for the cold paths.
+    /// The real slots as `(position p, input i, lane, slot)`, for the cold paths.
     fn real(&self) -> impl Iterator<Item = (usize, usize, usize, &Slot)> {
         (0..self.nb()).flat_map(move |b| {
             self.block(b).iter().enumerate().flat_map(move |(r, s)| {
                 (0..SLOT_FEATURES).filter_map(move |l| {
-                    let j = b * SLOT_FEATURES + l;
-                    let real = self.fan.get(j).is_some_and(|&f| (r as u32) < f);
-                    real.then_some((j, s.input[l] as usize, l, s))
+                    let p = b * SLOT_FEATURES + l;
+                    let real = self.fan.get(p).is_some_and(|&f| (r as u32) < f);
+                    real.then_some((p, s.input[l] as usize, l, s))
                 })
             })
         })
@@ -159,7 +175,8 @@ impl Packed {
 
     /// W and e as MODEL.md §1.1 stores them, with what is pending applied (as
     /// `deferred::write_dense` does for the dense blocks): `flush(W·(1/s_j))` when `inv`
-    /// is given, then eq. 14 when `trace` is. Entries off the mask are 0.
+    /// (by position) is given, then eq. 14 when `trace` (G by feature) is. Entries off
+    /// the mask are 0.
     pub(crate) fn write_dense(
         &self,
         inv: Option<&[f32]>,
@@ -170,8 +187,9 @@ impl Packed {
         w_out.fill(0.0);
         e_out.fill(0.0);
         let n_feat = self.fan.len();
-        for (j, i, l, s) in self.real() {
-            let wn = inv.map_or(s.w[l], |inv| normalize(s.w[l], inv[j])); // eq. 12
+        for (p, i, l, s) in self.real() {
+            let j = self.order.feature(p);
+            let wn = inv.map_or(s.w[l], |inv| normalize(s.w[l], inv[p])); // eq. 12
             let en = trace.map_or(s.e[l], |t| {
                 let c = eligibility::input_factor(t.kappa, t.inputs[i]);
                 eligibility::trace(s.e[l], c, t.g[j], wn, t.kappa) // eq. 14
@@ -181,7 +199,7 @@ impl Packed {
     }
 
     /// Eq. 12's reset: a feature whose column summed to 0 (inverse stored as 0, and
-    /// `fan` > 0) gets `1/b_j` on each of its inputs.
+    /// `fan` > 0; both by position) gets `1/b_j` on each of its inputs.
     #[cold]
     pub(crate) fn reset_empty(&mut self, inv: &[f32]) {
         let nb = self.nb();
@@ -189,9 +207,9 @@ impl Packed {
             let (lo, hi) = (self.start[b], self.start[b + 1]);
             for (r, s) in self.slots[lo..hi].iter_mut().enumerate() {
                 for l in 0..SLOT_FEATURES {
-                    let j = b * SLOT_FEATURES + l;
-                    let fan = self.fan.get(j).copied().unwrap_or(0);
-                    if (r as u32) < fan && inv[j] == 0.0 {
+                    let p = b * SLOT_FEATURES + l;
+                    let fan = self.fan.get(p).copied().unwrap_or(0);
+                    if (r as u32) < fan && inv[p] == 0.0 {
                         s.w[l] = uniform(fan); // eq. 6
                     }
                 }
@@ -206,7 +224,7 @@ impl Packed {
 }
 
 /// Eq. 1 without the noise on the packed layout, after the previous step's eq. 12
-/// when `inv` is given: as `dense::net_input`, lane by lane.
+/// when `inv` is given: as `dense::net_input`, lane by lane (`inv` and `z` by position).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // lanes index several arrays
 pub(crate) fn net_input(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
@@ -239,7 +257,8 @@ fn at(x: &[f32], i: u32) -> f32 {
 
 /// Eq. 24 and the column sums on the packed layout, after the previous step's eq. 14
 /// when `TRACE`: as `dense::learn_in`, lane by lane (the caller, `synapses`, prepares
-/// `scratch` and inverts the sums). `c` holds `(1-κ)·I_i` of the pending trace, per input.
+/// `scratch` and inverts the sums). `c` holds `(1-κ)·I_i` of the pending trace, per input;
+/// `g` and `scratch` are by position.
 #[inline(always)]
 pub(crate) fn learn<const TRACE: bool>(
     p: &mut Packed,

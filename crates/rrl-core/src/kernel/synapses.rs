@@ -69,6 +69,15 @@ fn fast_learn(
     false
 }
 
+/// Z, G and M in the packed layout's order (`order`), between the passes and the
+/// step's arrays by feature.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ByPosition {
+    z: Vec<f32>,
+    g: Vec<f32>,
+    m: Vec<f32>,
+}
+
 /// W and e, in one of the two layouts.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Synapses {
@@ -76,10 +85,12 @@ pub(crate) enum Synapses {
         w: Blocked,
         e: Blocked,
     },
-    /// With scratch for `(1-κ)·I_i` of the pending trace.
+    /// With scratch for `(1-κ)·I_i` of the pending trace, and for Z, G and M in the
+    /// packed layout's order (`order`).
     Packed {
         p: Packed,
         c: Vec<f32>,
+        by_position: ByPosition,
     },
 }
 
@@ -95,7 +106,7 @@ impl Synapses {
     ) -> Result<Self, Error> {
         let n_feat = w.len() / n_in.max(1);
         let pairs = n_in * n_feat.div_ceil(BLOCK_FEATURES) * BLOCK_FEATURES;
-        let layout = Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in), pairs);
+        let layout = Layout::choose(kernel, n_in, Packed::rows_for(mask, n_in)?, pairs);
         Self::new_in(layout, w, e, mask, n_in)
     }
 
@@ -115,7 +126,14 @@ impl Synapses {
 
     fn packed(p: Packed) -> Result<Self, Error> {
         let c = memory::filled(0.0, p.n_in(), "n_inputs")?;
-        Ok(Synapses::Packed { p, c })
+        let n = p.order().len();
+        let zeros = || memory::filled(0.0, n, memory::FEATURES);
+        let by_position = ByPosition {
+            z: zeros()?,
+            g: zeros()?,
+            m: zeros()?,
+        };
+        Ok(Synapses::Packed { p, c, by_position })
     }
 
     fn dense(w: &[f32], e: &[f32], n_in: usize) -> Result<Self, Error> {
@@ -139,16 +157,19 @@ impl Synapses {
     pub(crate) fn net_input(&mut self, k: Kernel, inv: Option<&[f32]>, x: &[f32], z: &mut [f32]) {
         match self {
             Synapses::Dense { w, .. } => dense::net_input(w, inv, x, z),
-            Synapses::Packed { p, .. } => {
-                if !fast_net_input(k, p, inv, x, z) {
-                    packed::net_input(p, inv, x, z)
+            Synapses::Packed { p, by_position, .. } => {
+                let zp = &mut by_position.z;
+                if !fast_net_input(k, p, inv, x, zp) {
+                    packed::net_input(p, inv, x, zp)
                 }
+                p.order().scatter(zp, z);
             }
         }
     }
 
     /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
-    /// given, as `dense::learn_in`; returns whether a column summed to 0.
+    /// given, as `dense::learn_in`; returns whether a column summed to 0. `m` and the
+    /// trace's G are by feature; `scratch` ends in the layout's order (`order`).
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
@@ -158,18 +179,22 @@ impl Synapses {
         alpha_r: f32,
         scratch: &mut LearnScratch,
     ) -> bool {
-        let (p, c) = match self {
+        let (p, c, by_position) = match self {
             Synapses::Dense { w, e } => {
                 return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
             }
-            Synapses::Packed { p, c } => (p, c),
+            Synapses::Packed { p, c, by_position } => (p, c, by_position),
         };
-        scratch.prepare(m, alpha_r, trace.is_some()); // the trace leaves e clean
-        let (g, kappa): (&[f32], f32) = trace.map_or((&[], 0.0), |t| (t.g, t.kappa));
+        let (p, c, at) = (p, c, by_position);
+        p.order().gather(m, &mut at.m);
+        scratch.prepare(&at.m, alpha_r, trace.is_some()); // the trace leaves e clean
+        let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
                 *ci = eligibility::input_factor(t.kappa, x);
             }
+            p.order().gather(t.g, &mut at.g);
+            (g, kappa) = (&at.g, t.kappa);
         }
         if !fast_learn(k, p, trace.is_some(), c, g, kappa, scratch) {
             match trace {
@@ -181,7 +206,8 @@ impl Synapses {
     }
 
     /// Eq. 12 at once, for a step in which a column summed to 0: `W ← flush(W·(1/s_j))`
-    /// and the empty columns reset to `1/b_j` on the mask.
+    /// and the empty columns reset to `1/b_j` on the mask (`scratch` in the layout's
+    /// order, as `learn` left it).
     #[cold]
     pub(crate) fn normalize(&mut self, mask: &[bool], fan: &[u32], scratch: &LearnScratch) {
         match self {
@@ -201,7 +227,8 @@ impl Synapses {
         }
     }
 
-    /// W and e as MODEL.md §1.1 stores them, with what is pending applied.
+    /// W and e as MODEL.md §1.1 stores them, with what is pending applied (`inv` in the
+    /// layout's order, the trace's G by feature).
     pub(crate) fn write_dense(
         &self,
         inv: Option<&[f32]>,
@@ -288,11 +315,22 @@ mod tests {
                 z.iter()
                     .chain(&wd)
                     .chain(&ed)
-                    .chain(scratch.inverse())
+                    .chain(&syn.by_feature(scratch.inverse()))
                     .map(|v| v.to_bits()),
             );
         }
         out
+    }
+
+    impl Synapses {
+        /// Per-feature values the passes left in the layout's order, by feature.
+        fn by_feature(&self, v: &[f32]) -> Vec<f32> {
+            let mut out = v[..v.len().min(70)].to_vec();
+            if let Synapses::Packed { p, .. } = self {
+                p.order().scatter(v, &mut out);
+            }
+            out
+        }
     }
 
     #[test]
