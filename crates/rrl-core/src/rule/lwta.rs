@@ -186,15 +186,15 @@ pub(crate) fn active(g: &[f32], out: &mut [u32]) -> usize {
     // bits stand for, from a table (eight are written; `n` advances by the count).
     let (blocks, tail) = g.as_chunks::<8>();
     for (b, c) in blocks.iter().enumerate() {
-        let mut mask = 0usize;
+        let mut mask = 0u8;
         for (l, &x) in c.iter().enumerate() {
-            mask |= usize::from(x != 0.0) << l;
+            mask |= u8::from(x != 0.0) << l;
         }
         let base = (b * 8) as u32;
+        let wide: [u32; 8] = SET_BITS[usize::from(mask)].map(|i| base + u32::from(i));
         // n ≤ 8b, so n + 8 ≤ g.len() ≤ out.len().
-        let dst: &mut [u32; 8] = (&mut out[n..n + 8]).try_into().unwrap();
-        for (d, &i) in dst.iter_mut().zip(&SET_BITS[mask]) {
-            *d = base + u32::from(i);
+        if let Some(dst) = out.get_mut(n..n + 8) {
+            dst.copy_from_slice(&wide);
         }
         n += mask.count_ones() as usize;
     }
