@@ -62,6 +62,20 @@ impl FeatureOrder {
         }
     }
 
+    /// [`FeatureOrder::gather`] of two arrays in one pass (one index read for both).
+    #[inline(always)]
+    pub(crate) fn gather_pair(&self, by_feature: [&[f32]; 2], by_position: [&mut [f32]; 2]) {
+        let [a, b] = by_feature;
+        let Some(last) = a.len().min(b.len()).checked_sub(1) else {
+            return;
+        };
+        let [da, db] = by_position;
+        for ((da, db), &j) in da.iter_mut().zip(db.iter_mut()).zip(&self.by_position) {
+            let j = within(j, last);
+            (*da, *db) = (a[j], b[j]);
+        }
+    }
+
     /// `by_feature[feature(p)] = by_position[p]` for every real position; `by_feature`
     /// holds every feature.
     #[inline(always)]
@@ -107,6 +121,11 @@ mod tests {
         let mut by_position = [9.0; 6]; // one padding position, kept
         order.gather(&by_feature, &mut by_position);
         assert_eq!(by_position, [13.0, 11.0, 10.0, 12.0, 14.0, 9.0]);
+        let twice = by_feature.map(|v| 2.0 * v);
+        let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
+        order.gather_pair([&by_feature, &twice], [&mut a, &mut b]);
+        let want = [13.0, 11.0, 10.0, 12.0, 14.0];
+        assert_eq!((a, b), (want, want.map(|v| 2.0 * v)));
         let mut back = [0.0; 5];
         order.scatter(&by_position, &mut back);
         assert_eq!(back, by_feature);
@@ -130,8 +149,14 @@ mod tests {
         let packed = Packed::from_dense(&zeros, &zeros, &mask, n_in).unwrap();
         assert_eq!(packed.slots(), sorted);
         let ideal = fan.iter().sum::<u32>().div_ceil(SLOT_FEATURES as u32) as usize;
-        assert!(sorted < consecutive as usize * 3 / 4, "{sorted} of {consecutive}");
-        assert!(sorted <= ideal + n_feat.div_ceil(SLOT_FEATURES), "{sorted}, {ideal}");
+        assert!(
+            sorted < consecutive as usize * 3 / 4,
+            "{sorted} of {consecutive}"
+        );
+        assert!(
+            sorted <= ideal + n_feat.div_ceil(SLOT_FEATURES),
+            "{sorted}, {ideal}"
+        );
     }
 
     #[test]

@@ -186,16 +186,17 @@ impl Synapses {
             Synapses::Packed { p, c, by_position } => (p, c, by_position),
         };
         let (p, c, at) = (p, c, by_position);
-        p.order().gather(m, &mut at.m);
-        scratch.prepare(&at.m, alpha_r, trace.is_some()); // the trace leaves e clean
         let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
                 *ci = eligibility::input_factor(t.kappa, x);
             }
-            p.order().gather(t.g, &mut at.g);
+            p.order().gather_pair([m, t.g], [&mut at.m, &mut at.g]);
             (g, kappa) = (&at.g, t.kappa);
+        } else {
+            p.order().gather(m, &mut at.m);
         }
+        scratch.prepare(&at.m, alpha_r, trace.is_some()); // the trace leaves e clean
         if !fast_learn(k, p, trace.is_some(), c, g, kappa, scratch) {
             match trace {
                 Some(_) => packed::learn::<true>(p, c, g, kappa, scratch),
