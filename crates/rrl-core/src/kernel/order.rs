@@ -35,7 +35,8 @@ impl FeatureOrder {
         for (j, p) in by_position.iter_mut().enumerate() {
             *p = j as u32;
         }
-        by_position.sort_by_key(|&j| core::cmp::Reverse(fan[j as usize]));
+        // Unique keys, so the in-place sort (no buffer to allocate) is a stable one.
+        by_position.sort_unstable_by_key(|&j| (core::cmp::Reverse(fan[j as usize]), j));
         Ok(Self { by_position })
     }
 

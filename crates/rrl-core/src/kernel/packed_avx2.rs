@@ -90,6 +90,40 @@ fn half(a: &[f32; SLOT_FEATURES], h: usize) -> __m256 {
     unsafe { _mm256_loadu_ps(a.as_ptr().add(h * LANES)) }
 }
 
+/// Block `b` of a per-position array (16 lanes) as two registers: read in place when
+/// the block is whole, else through `load_n` (0 past the end).
+#[target_feature(enable = "avx2")]
+fn load_block(v: &[f32], b: usize) -> [__m256; 2] {
+    let j0 = b * SLOT_FEATURES;
+    match v.get(j0..j0 + SLOT_FEATURES) {
+        // SAFETY: `full` holds 16 f32: two 8-lane loads at offsets 0 and 8.
+        Some(full) => unsafe {
+            let at = full.as_ptr();
+            [_mm256_loadu_ps(at), _mm256_loadu_ps(at.add(LANES))]
+        },
+        None => {
+            let a = load_n::<SLOT_FEATURES>(v, b);
+            [half(&a, 0), half(&a, 1)]
+        }
+    }
+}
+
+/// Two registers into block `b` of a per-position array: in place when the block is
+/// whole, else through `store_n` (the lanes past the end dropped).
+#[target_feature(enable = "avx2")]
+fn store_block(v: &mut [f32], b: usize, x: [__m256; 2]) {
+    let j0 = b * SLOT_FEATURES;
+    match v.get_mut(j0..j0 + SLOT_FEATURES) {
+        // SAFETY: `full` holds 16 f32: two 8-lane stores at offsets 0 and 8.
+        Some(full) => unsafe {
+            let at = full.as_mut_ptr();
+            _mm256_storeu_ps(at, x[0]);
+            _mm256_storeu_ps(at.add(LANES), x[1]);
+        },
+        None => store_n::<SLOT_FEATURES>(v, b, &to_array(x)),
+    }
+}
+
 /// Half `h` of the slot's W, e and input indices.
 #[target_feature(enable = "avx2")]
 fn load_half(s: &Slot, h: usize) -> (__m256, __m256, __m256i) {
@@ -193,8 +227,7 @@ fn net_input<const T: usize>(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32]
     let floor = _mm256_set1_ps(TRACE_FLOOR);
     for b in 0..p.nb() {
         let mut acc = [_mm256_setzero_ps(); 2];
-        let inv_b = inv.map(|v| load_n::<SLOT_FEATURES>(v, b));
-        let inv_b = inv_b.map(|v| [half(&v, 0), half(&v, 1)]);
+        let inv_b = inv.map(|v| load_block(v, b));
         for s in p.block_mut(b) {
             for (h, acc) in acc.iter_mut().enumerate() {
                 let (mut w, _, idx) = load_half(s, h);
@@ -207,7 +240,7 @@ fn net_input<const T: usize>(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32]
                 *acc = _mm256_add_ps(*acc, _mm256_mul_ps(w, x)); // projection::accumulate
             }
         }
-        store_n::<SLOT_FEATURES>(z, b, &to_array(acc));
+        store_block(z, b, acc);
     }
 }
 
@@ -235,22 +268,25 @@ fn learn<const T: usize, const TRACE: bool>(
 ) {
     let t = table(c);
     for b in 0..p.nb() {
-        let rate = load_n::<SLOT_FEATURES>(scratch.rate(), b);
-        let cut = load_n::<SLOT_FEATURES>(scratch.cut(), b);
-        let skip_cut = scratch.may_skip_cutoff(&cut);
-        let g_b = if TRACE {
-            load_n::<SLOT_FEATURES>(g, b)
-        } else {
-            [0.0; SLOT_FEATURES]
+        let rate = load_block(scratch.rate(), b);
+        let cut = scratch.cut().get(b * SLOT_FEATURES..).unwrap_or(&[]);
+        let skip_cut = scratch.may_skip_cutoff(cut.get(..SLOT_FEATURES).unwrap_or(cut));
+        let cut = match skip_cut {
+            true => [_mm256_setzero_ps(); 2], // not read
+            false => load_block(scratch.cut(), b),
+        };
+        let g_b = match TRACE {
+            true => load_block(g, b),
+            false => [_mm256_setzero_ps(); 2],
         };
         let rows = p.block_mut(b);
         let mut sums = [_mm256_setzero_ps(); 2];
         for (h, sum) in sums.iter_mut().enumerate() {
             let v = Half {
                 t,
-                g: half(&g_b, h),
-                rate: half(&rate, h),
-                cut: half(&cut, h),
+                g: g_b[h],
+                rate: rate[h],
+                cut: cut[h],
                 kappa: _mm256_set1_ps(kappa),
             };
             *sum = if skip_cut {
@@ -259,7 +295,7 @@ fn learn<const T: usize, const TRACE: bool>(
                 learn_half::<T, TRACE, true>(rows, h, &v)
             };
         }
-        store_n::<SLOT_FEATURES>(scratch.colsum_mut(), b, &to_array(sums));
+        store_block(scratch.colsum_mut(), b, sums);
     }
 }
 
