@@ -21,10 +21,12 @@ use alloc::vec::Vec;
 
 use crate::{Error, memory};
 
-/// Position `p` of the packed layout holds feature `by_position[p]`.
+/// Position `p` of the packed layout holds feature `by_position[p]`; feature `j` is at
+/// position `by_feature[j]` (the inverse permutation).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct FeatureOrder {
     by_position: Vec<u32>,
+    by_feature: Vec<u32>,
 }
 
 impl FeatureOrder {
@@ -37,7 +39,14 @@ impl FeatureOrder {
         }
         // Unique keys, so the in-place sort (no buffer to allocate) is a stable one.
         by_position.sort_unstable_by_key(|&j| (core::cmp::Reverse(fan[j as usize]), j));
-        Ok(Self { by_position })
+        let mut by_feature = memory::filled(0u32, fan.len(), memory::FEATURES)?;
+        for (p, &j) in by_position.iter().enumerate() {
+            by_feature[j as usize] = p as u32;
+        }
+        Ok(Self {
+            by_position,
+            by_feature,
+        })
     }
 
     /// The feature stored at position `p` (`p` < the number of features).
@@ -77,15 +86,16 @@ impl FeatureOrder {
         }
     }
 
-    /// `by_feature[feature(p)] = by_position[p]` for every real position; `by_feature`
-    /// holds every feature.
+    /// `by_feature[feature(p)] = by_position[p]` for every real position (`by_position`
+    /// holds every real position). Written as a gather through the inverse permutation:
+    /// loads from scattered places vectorise, stores to them do not.
     #[inline(always)]
     pub(crate) fn scatter(&self, by_position: &[f32], by_feature: &mut [f32]) {
-        let Some(last) = by_feature.len().checked_sub(1) else {
+        let Some(last) = by_position.len().checked_sub(1) else {
             return;
         };
-        for (&src, &j) in by_position.iter().zip(&self.by_position) {
-            by_feature[within(j, last)] = src;
+        for (dst, &p) in by_feature.iter_mut().zip(&self.by_feature) {
+            *dst = by_position[within(p, last)];
         }
     }
 }
