@@ -6,8 +6,8 @@
 //! order, at the paper's density (`p_in` = 0.35, 22 inputs, b_j about 7.7 on average), a
 //! third of the lanes are padding; with the features sorted by fan-in, neighbours in a
 //! block have nearly the same b_j and the padding nearly vanishes (BENCHMARKS.md,
-//! "Features sorted by fan-in"). The passes over W and e do a third less work and the
-//! packed W and e fit a 32 kB L1 data cache at the paper's size.
+//! "Features sorted by fan-in"). The passes over W and e do a third less work, and the
+//! packed W, e and indices take 24.8 kB instead of 35.7 kB at the paper's size.
 //!
 //! Nothing a feature computes depends on where it is stored: each lane runs down its own
 //! inputs in ascending order, as before, so every result keeps its bits. What changes is
@@ -30,8 +30,8 @@ pub(crate) struct FeatureOrder {
 }
 
 impl FeatureOrder {
-    /// The features sorted by fan-in `fan` (b_j), largest first; a stable sort, so equal
-    /// fan-ins keep their feature order.
+    /// The features sorted by fan-in `fan` (b_j), largest first; equal fan-ins keep
+    /// their feature order.
     pub(crate) fn by_fan(fan: &[u32]) -> Result<Self, Error> {
         let mut by_position = memory::filled(0u32, fan.len(), memory::FEATURES)?;
         for (j, p) in by_position.iter_mut().enumerate() {

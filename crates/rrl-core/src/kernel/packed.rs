@@ -1,6 +1,6 @@
 //! W and e stored by connection: only the synapses on `mask_in` (MODEL.md §1.1) are kept,
 //! so the passes of eq. 1, 12, 14 and 24 touch each synapse, not each input-feature
-//! pair. At the paper's density (`p_in` = 0.35) that is about half the work of the
+//! pair. At the paper's size and density (`p_in` = 0.35) that is 37% of the work of the
 //! dense blocks (`blocks`), and at low density far less.
 //!
 //! The field is cut into blocks of [`SLOT_FEATURES`] = 16 features. Row `r` of a block holds, for
