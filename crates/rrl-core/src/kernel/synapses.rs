@@ -179,13 +179,12 @@ impl Synapses {
         alpha_r: f32,
         scratch: &mut LearnScratch,
     ) -> bool {
-        let (p, c, by_position) = match self {
+        let (p, c, at) = match self {
             Synapses::Dense { w, e } => {
                 return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
             }
             Synapses::Packed { p, c, by_position } => (p, c, by_position),
         };
-        let (p, c, at) = (p, c, by_position);
         let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
@@ -316,7 +315,7 @@ mod tests {
                 z.iter()
                     .chain(&wd)
                     .chain(&ed)
-                    .chain(&syn.by_feature(scratch.inverse()))
+                    .chain(&syn.by_feature(scratch.inverse(), n_feat))
                     .map(|v| v.to_bits()),
             );
         }
@@ -324,9 +323,10 @@ mod tests {
     }
 
     impl Synapses {
-        /// Per-feature values the passes left in the layout's order, by feature.
-        fn by_feature(&self, v: &[f32]) -> Vec<f32> {
-            let mut out = v[..v.len().min(70)].to_vec();
+        /// The first `n` per-feature values the passes left in the layout's order, by
+        /// feature.
+        fn by_feature(&self, v: &[f32], n: usize) -> Vec<f32> {
+            let mut out = v[..n].to_vec();
             if let Synapses::Packed { p, .. } = self {
                 p.order().scatter(v, &mut out);
             }
