@@ -64,6 +64,7 @@ impl FeatureOrder {
     /// keeps its padding). `by_feature` holds every feature (the step's arrays do).
     #[inline(always)]
     pub(crate) fn gather(&self, by_feature: &[f32], by_position: &mut [f32]) {
+        debug_assert!(by_feature.len() >= self.len());
         let Some(last) = by_feature.len().checked_sub(1) else {
             return;
         };
@@ -76,6 +77,7 @@ impl FeatureOrder {
     #[inline(always)]
     pub(crate) fn gather_pair(&self, by_feature: [&[f32]; 2], by_position: [&mut [f32]; 2]) {
         let [a, b] = by_feature;
+        debug_assert!(a.len().min(b.len()) >= self.len());
         let Some(last) = a.len().min(b.len()).checked_sub(1) else {
             return;
         };
@@ -91,6 +93,7 @@ impl FeatureOrder {
     /// loads from scattered places vectorise, stores to them do not.
     #[inline(always)]
     pub(crate) fn scatter(&self, by_position: &[f32], by_feature: &mut [f32]) {
+        debug_assert!(by_position.len() >= self.len());
         let Some(last) = by_position.len().checked_sub(1) else {
             return;
         };
@@ -100,8 +103,9 @@ impl FeatureOrder {
     }
 }
 
-/// `j`, which is at most `last` by construction: the `min` (one instruction, and a
-/// no-op) lets the compiler drop the bounds check, so that the loops above vectorise.
+/// `j`, which is at most `last` by construction (the slices hold every feature, checked
+/// in debug builds): the `min` (one instruction, and a no-op) lets the compiler drop the
+/// bounds check and its branch from the loops above.
 #[inline(always)]
 fn within(j: u32, last: usize) -> usize {
     (j as usize).min(last)
