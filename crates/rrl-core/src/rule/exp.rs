@@ -6,7 +6,9 @@
 //! operations in the same order, with each branch of libm's computed and the one libm
 //! takes selected. Over `[0, 70]` libm takes none of its special cases (those start at
 //! |x| ≥ 87.3), k is in [-101, 0], and its `scalbnf` is one exact multiply by 2^k
-//! (the result is normal). A test compares the two on every `f32` in the range.
+//! (the result is normal). libm's integer k is found with float operations here
+//! ([`truncated`]), the same integer, so that no step leaves the vector. A test
+//! compares the two on every `f32` in the range.
 
 /// ln 2's high part: k·LN2_HI is exact for the k here.
 const LN2_HI: f32 = f32::from_bits(0x3f31_7200);
@@ -32,16 +34,16 @@ pub(crate) fn exp_neg(x: f32) -> f32 {
     let hx = v.to_bits() & 0x7fff_ffff;
     // Argument reduction: v = k·ln 2 + r, r = hi - lo. For a negative v libm rounds
     // with INV_LN2·v - 0.5 (truncated), or takes k = -1 just above 0.5·ln 2.
-    let rounded = (INV_LN2 * v - 0.5) as i32;
     let reduce = hx > REDUCE;
-    let k = if hx > REDUCE_BY_ROUNDING {
-        rounded
+    let kf = if hx > REDUCE_BY_ROUNDING {
+        truncated(INV_LN2 * v - 0.5)
     } else if reduce {
-        -1
+        -1.0
     } else {
-        0
+        0.0
     };
-    let kf = k as f32;
+    // k itself, read from the bits of kf + 1.5·2^23 (exact: kf is a small integer).
+    let k = (kf + SHIFTER).to_bits() as i32 - SHIFTER.to_bits() as i32;
     let hi = if reduce { v - kf * LN2_HI } else { v };
     let lo = if reduce { kf * LN2_LO } else { 0.0 };
     let r = if reduce { hi - lo } else { v };
@@ -51,6 +53,20 @@ pub(crate) fn exp_neg(x: f32) -> f32 {
     // scalbnf(y, k): one multiply by 2^k, k ≥ -101 (for k = 0 by 1, which changes nothing).
     let scale = f32::from_bits(((0x7f + k) as u32) << 23);
     if hx > TINY { y * scale } else { 1.0 + v }
+}
+
+/// 1.5·2^23: for |t| < 2^22, `t + SHIFTER` has a spacing of 1, so adding it rounds t
+/// to an integer (to nearest, ties to even) and its low mantissa bits hold that integer.
+const SHIFTER: f32 = 12_582_912.0;
+
+/// `t as i32 as f32` (truncation toward 0) for t in [-128, 0], in float operations
+/// only: Rust's `as i32` saturates, which LLVM does not vectorise, and this loop must
+/// run as one vector ([`exp_neg`]'s callers). Rounds to nearest, then steps up by one
+/// where that went below t (for t ≤ 0, truncation is the ceiling).
+#[inline(always)]
+fn truncated(t: f32) -> f32 {
+    let n = (t + SHIFTER) - SHIFTER;
+    if n < t { n + 1.0 } else { n }
 }
 
 #[cfg(test)]
@@ -75,6 +91,19 @@ mod tests {
                 let x = f32::from_bits(b);
                 assert_eq!(exp_neg(x).to_bits(), libm::expf(-x).to_bits(), "{x:e}");
             }
+        }
+    }
+
+    #[test]
+    fn truncation_in_float_operations_is_the_integer_conversion() {
+        let mut t = -128.0f32;
+        while t <= 0.0 {
+            assert_eq!(truncated(t), t as i32 as f32, "{t}");
+            t += 0.125;
+        }
+        for bits in (0..=128.0f32.to_bits()).step_by(4099) {
+            let t = -f32::from_bits(bits);
+            assert_eq!(truncated(t).to_bits(), (t as i32 as f32).to_bits(), "{t:e}");
         }
     }
 

@@ -169,10 +169,10 @@ pub(crate) fn contrast(
         *gj = if wj { fj } else { 0.0 };
     }
     window_max(g, n_local, s, tmp);
-    for ((gj, &wj), &mx) in g.iter_mut().zip(win).zip(tmp.iter()) {
-        if !wj {
-            *gj = enhanced(mx, gamma);
-        }
+    // Every entry is written, a winner's again with F_j: a store under a mask would be
+    // `vmaskmovps`, which AMD's cores run as microcode.
+    for (((gj, &fj), &wj), &mx) in g.iter_mut().zip(f).zip(win).zip(tmp.iter()) {
+        *gj = if wj { fj } else { enhanced(mx, gamma) };
     }
 }
 

@@ -69,24 +69,40 @@ fn accumulate_lanes(
         *x = accum_rate * solid[j];
     }
     // Past the floor (also +inf: R̄ is finite, the product may not be) M is the floor.
-    let floored = x.map(|x| x > FLOORED_BEYOND);
-    let needs_exp = (0..LANES).any(|l| changed[l] && !floored[l]);
-    let mut m = [MIN_PLASTICITY; LANES];
-    if needs_exp {
-        for ((m, &x), &floored) in m.iter_mut().zip(&x).zip(&floored) {
-            let e = exp::exp_neg(if floored { 0.0 } else { x }); // kept in [0, 70]
-            *m = if floored {
-                MIN_PLASTICITY
-            } else {
-                e.max(MIN_PLASTICITY)
-            };
-        }
-    }
+    let needs_exp =
+        (x.iter().zip(&changed)).fold(false, |a, (&x, &c)| a | (c & (x <= FLOORED_BEYOND)));
+    let m = match needs_exp {
+        true => plasticity_lanes(&x),
+        false => [MIN_PLASTICITY; LANES],
+    };
     for ((&j, &m), &changed) in js.iter().zip(&m).zip(&changed) {
         if changed {
             modulation[j as usize] = m;
         }
     }
+}
+
+/// Eq. 23 with the floor ([`plasticity`]'s values) for eight exponents `x = accum_rate·R̄`
+/// at once, as one vector: the exponential is taken of `min(x, 70)` in every lane and
+/// the floored lanes replaced after, with no branch (a lane that skipped it would
+/// keep the loop scalar).
+#[inline(always)]
+fn plasticity_lanes(x: &[f32; LANES]) -> [f32; LANES] {
+    let mut m = [MIN_PLASTICITY; LANES];
+    for (m, &x) in m.iter_mut().zip(x) {
+        let e = exp::exp_neg(x.min(FLOORED_BEYOND)); // kept in [0, 70]
+        let e = if e > MIN_PLASTICITY {
+            e
+        } else {
+            MIN_PLASTICITY
+        }; // e.max(floor), e not NaN
+        *m = if x > FLOORED_BEYOND {
+            MIN_PLASTICITY
+        } else {
+            e
+        };
+    }
+    m
 }
 
 /// The smallest plasticity: 2^-100. MODEL.md §1.2 requires `0 < M_j ≤ 1`, but eq. 23 in f32
