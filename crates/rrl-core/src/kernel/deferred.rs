@@ -5,7 +5,8 @@
 //! e, after eq. 1's and eq. 24's. Nothing reads W or e between the end of one step and
 //! eq. 1 of the next, so the step records what is pending instead, and the next step
 //! applies it where it passes over them anyway: eq. 1's pass first divides W
-//! (`dense::net_input`), and eq. 24's pass first updates e (`dense::learn_in`).
+//! (`dense::net_input`), and eq. 24's pass first updates e (`dense::learn_in`); the
+//! AVX2 packed pass of eq. 1 updates e too, from the inputs it kept (`looked`).
 //! Every synapse gets the same operations in the same order as before, so results are
 //! bit-identical; the step makes two passes over W and e instead of three.
 //!
@@ -66,6 +67,11 @@ impl Deferred {
     pub(crate) fn defer_trace(&mut self, inputs: &[f32]) {
         self.trace = true;
         self.inputs.copy_from_slice(inputs);
+    }
+
+    /// Eq. 14 has been applied (by eq. 1's pass, `looked`).
+    pub(crate) fn trace_applied(&mut self) {
+        self.trace = false;
     }
 
     /// e is 0 (`reset_traces`): no trace is pending; a pending scale stays.

@@ -9,6 +9,7 @@
 //! | `dense` | the passes of eq. 1, 12, 14, 24 over dense blocks (W, and W' for eq. 13, 25) |
 //! | `packed` | W and e by connection, 16 features per slot, and its portable passes |
 //! | `order` | the packed layout's feature order (by fan-in), and moves between the orders |
+//! | `looked` | each packed row's inputs as the AVX2 eq. 1 pass looked them up, for eq. 14 |
 //! | `packed_avx2` | the packed passes in AVX2 intrinsics (`vpermps` + `vblendvps` input lookup) |
 //! | `packed_avx512` | the packed passes in AVX-512 intrinsics (`vpermt2ps` input lookup) |
 //! | `synapses` | W and e in the layout chosen per network; its passes dispatched |
@@ -24,6 +25,7 @@ pub(crate) mod deferred;
 pub(crate) mod dense;
 pub(crate) mod layout;
 pub(crate) mod learn_scratch;
+pub(crate) mod looked;
 pub(crate) mod order;
 pub(crate) mod output;
 pub(crate) mod packed;

@@ -162,7 +162,7 @@ mod tests {
         let sorted = Packed::rows_for(&mask, n_in).unwrap();
         let zeros = alloc::vec![0.0; mask.len()];
         let packed = Packed::from_dense(&zeros, &zeros, &mask, n_in).unwrap();
-        assert_eq!(packed.slots(), sorted);
+        assert_eq!(packed.n_rows(), sorted);
         let ideal = fan.iter().sum::<u32>().div_ceil(SLOT_FEATURES as u32) as usize;
         assert!(
             sorted < consecutive as usize * 3 / 4,

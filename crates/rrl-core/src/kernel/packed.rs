@@ -131,12 +131,6 @@ impl Packed {
         &self.order
     }
 
-    /// Rows (slots) in all.
-    #[cfg(test)]
-    pub(crate) fn slots(&self) -> usize {
-        self.slots.len()
-    }
-
     /// Blocks of [`SLOT_FEATURES`] features.
     pub(crate) fn nb(&self) -> usize {
         self.start.len() - 1
@@ -151,6 +145,17 @@ impl Packed {
     #[inline(always)]
     pub(crate) fn block_mut(&mut self, b: usize) -> &mut [Slot] {
         &mut self.slots[self.start[b]..self.start[b + 1]]
+    }
+
+    /// The index of block `b`'s first row among all the rows.
+    #[inline(always)]
+    pub(crate) fn first_row(&self, b: usize) -> usize {
+        self.start[b]
+    }
+
+    /// Rows (slots) in all.
+    pub(crate) fn n_rows(&self) -> usize {
+        self.slots.len()
     }
 
     /// Every e 0 (`reset_traces`).

@@ -31,9 +31,10 @@ use core::arch::x86_64::{
 
 use crate::kernel::blocks::{load_n, store_n};
 use crate::kernel::learn_scratch::LearnScratch;
+use crate::kernel::looked::{Looked, PendingTrace, Row};
 use crate::kernel::packed::{Packed, SLOT_FEATURES, Slot};
 use crate::kernel::simd::Kernel;
-use crate::rule::eligibility::TRACE_FLOOR;
+use crate::rule::eligibility::{TRACE_FLOOR, input_factor};
 
 /// Inputs a table of four registers holds.
 pub(crate) const MAX_INPUTS: usize = 32;
@@ -167,7 +168,9 @@ fn tables(n_in: usize) -> usize {
     n_in.div_ceil(LANES).clamp(1, 4)
 }
 
-/// `packed::net_input` through [`net_input`] when [`usable`]; returns whether it ran.
+/// `packed::net_input` through [`net_input`] when [`usable`], keeping each row's
+/// looked-up inputs in `looked`, after the pending eq. 14 over the inputs `looked`
+/// held when `trace` is given; returns whether it ran.
 #[inline(always)]
 pub(crate) fn try_net_input(
     k: Kernel,
@@ -175,18 +178,28 @@ pub(crate) fn try_net_input(
     inv: Option<&[f32]>,
     inputs: &[f32],
     z: &mut [f32],
+    looked: &mut Looked,
+    trace: Option<PendingTrace<'_>>,
 ) -> bool {
-    let ok = usable(k, p.n_in());
+    let ok = usable(k, p.n_in()) && looked.n_rows() == p.n_rows();
     if ok {
+        let rows = looked.rewrite(inputs);
+        let (g, kappa) = trace.map_or((&[][..], 0.0), |t| (t.g, t.kappa));
         // SAFETY: the kernel is AVX2 only when the CPU has AVX2 (`Kernel::detect`).
         unsafe {
-            match tables(p.n_in()) {
-                1 => net_input::<1>(p, inv, inputs, z),
-                2 => net_input::<2>(p, inv, inputs, z),
-                3 => net_input::<3>(p, inv, inputs, z),
-                _ => net_input::<4>(p, inv, inputs, z),
+            match (tables(p.n_in()), trace.is_some()) {
+                (1, false) => net_input::<1, false>(p, inv, inputs, z, rows, g, kappa),
+                (2, false) => net_input::<2, false>(p, inv, inputs, z, rows, g, kappa),
+                (3, false) => net_input::<3, false>(p, inv, inputs, z, rows, g, kappa),
+                (_, false) => net_input::<4, false>(p, inv, inputs, z, rows, g, kappa),
+                (1, true) => net_input::<1, true>(p, inv, inputs, z, rows, g, kappa),
+                (2, true) => net_input::<2, true>(p, inv, inputs, z, rows, g, kappa),
+                (3, true) => net_input::<3, true>(p, inv, inputs, z, rows, g, kappa),
+                (_, true) => net_input::<4, true>(p, inv, inputs, z, rows, g, kappa),
             }
         }
+    } else {
+        looked.forget();
     }
     ok
 }
@@ -220,28 +233,89 @@ pub(crate) fn try_learn(
 }
 
 /// `packed::net_input` for at most [`MAX_INPUTS`] inputs, `T` table registers
-/// (callers check).
+/// (callers check), each row's inputs kept in `kept`; when `TRACE`, first the pending
+/// eq. 14 over the inputs `kept` held, with `g` by position and κ (`packed::learn`'s
+/// trace, lane by lane, with `(1-κ)·I_i` as `eligibility::input_factor` computes it).
 #[target_feature(enable = "avx2")]
-fn net_input<const T: usize>(p: &mut Packed, inv: Option<&[f32]>, inputs: &[f32], z: &mut [f32]) {
-    let t = table(inputs);
-    let floor = _mm256_set1_ps(TRACE_FLOOR);
+fn net_input<const T: usize, const TRACE: bool>(
+    p: &mut Packed,
+    inv: Option<&[f32]>,
+    inputs: &[f32],
+    z: &mut [f32],
+    kept: &mut [Row],
+    g: &[f32],
+    kappa: f32,
+) {
+    let v = Lanes {
+        t: table(inputs),
+        c: _mm256_set1_ps(input_factor(kappa, 1.0)), // 1-κ
+        kappa: _mm256_set1_ps(kappa),
+        floor: _mm256_set1_ps(TRACE_FLOOR),
+    };
     for b in 0..p.nb() {
-        let mut acc = [_mm256_setzero_ps(); 2];
+        let first = p.first_row(b);
         let inv_b = inv.map(|v| load_block(v, b));
-        for s in p.block_mut(b) {
-            for (h, acc) in acc.iter_mut().enumerate() {
-                let (mut w, _, idx) = load_half(s, h);
-                if let Some(inv_b) = inv_b {
-                    w = flushed(_mm256_mul_ps(w, inv_b[h]), floor, false); // hebbian::normalize
-                    // SAFETY: aligned and in bounds, as in `load_half`.
-                    unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
-                }
-                let x = lookup::<T>(&t, idx);
-                *acc = _mm256_add_ps(*acc, _mm256_mul_ps(w, x)); // projection::accumulate
-            }
+        let g_b = match TRACE {
+            true => load_block(g, b),
+            false => [_mm256_setzero_ps(); 2],
+        };
+        let rows = p.block_mut(b);
+        let kept = &mut kept[first..first + rows.len()];
+        let mut acc = [_mm256_setzero_ps(); 2];
+        for (h, acc) in acc.iter_mut().enumerate() {
+            *acc = match inv_b {
+                Some(i) => net_input_half::<T, TRACE, true>(rows, kept, h, &v, i[h], g_b[h]),
+                None => net_input_half::<T, TRACE, false>(rows, kept, h, &v, v.floor, g_b[h]),
+            };
         }
         store_block(z, b, acc);
     }
+}
+
+/// The values of [`net_input`] common to every block, in registers.
+struct Lanes {
+    t: [__m256; 4],
+    c: __m256,
+    kappa: __m256,
+    floor: __m256,
+}
+
+/// Half `h` of one block of [`net_input`]: its Z, register by register; W is first
+/// multiplied by `inv` when `SCALE`.
+#[target_feature(enable = "avx2")]
+fn net_input_half<const T: usize, const TRACE: bool, const SCALE: bool>(
+    rows: &mut [Slot],
+    kept: &mut [Row],
+    h: usize,
+    v: &Lanes,
+    inv: __m256,
+    g: __m256,
+) -> __m256 {
+    let mut acc = _mm256_setzero_ps();
+    for (s, kept) in rows.iter_mut().zip(kept.iter_mut()) {
+        let (mut w, mut e, idx) = load_half(s, h);
+        if SCALE {
+            w = flushed(_mm256_mul_ps(w, inv), v.floor, false); // hebbian::normalize
+            // SAFETY: aligned and in bounds, as in `load_half`.
+            unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
+        }
+        // SAFETY: `Row` is 64-byte aligned and holds 16 f32; h < 2.
+        let at = unsafe { kept.0.as_mut_ptr().add(h * LANES) };
+        if TRACE {
+            // eligibility::trace (eq. 14): flush(κ·e + (c_i·G_j)·W_ij), c_i = (1-κ)·I_i
+            // SAFETY: as above.
+            let ci = _mm256_mul_ps(v.c, unsafe { _mm256_load_ps(at) });
+            let t = _mm256_mul_ps(_mm256_mul_ps(ci, g), w);
+            e = flushed(_mm256_add_ps(_mm256_mul_ps(v.kappa, e), t), v.floor, true);
+            // SAFETY: as in `load_half`.
+            unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
+        }
+        let x = lookup::<T>(&v.t, idx);
+        // SAFETY: as above.
+        unsafe { _mm256_store_ps(at, x) };
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(w, x)); // projection::accumulate
+    }
+    acc
 }
 
 /// Two 8-lane registers as one array of 16.
@@ -389,7 +463,18 @@ mod tests {
             let inv: Vec<f32> = (0..n_feat).map(|_| 0.5 + rng.unit()).collect();
             let inv = (round % 2 == 0).then_some(&inv[..]);
             let (mut z_fast, mut z_slow) = (alloc::vec![0.0; n_feat], alloc::vec![0.0; n_feat]);
-            assert!(try_net_input(Kernel::Avx2, &mut fast, inv, &x, &mut z_fast));
+            let mut looked = Looked::new(fast.n_rows(), n_in).unwrap();
+            let k = Kernel::Avx2;
+            assert!(try_net_input(
+                k,
+                &mut fast,
+                inv,
+                &x,
+                &mut z_fast,
+                &mut looked,
+                None
+            ));
+            assert!(looked.holds(&x));
             packed::net_input(&mut slow, inv, &x, &mut z_slow);
             let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&z_fast), bits(&z_slow), "eq. 1, round {round}");
@@ -399,14 +484,13 @@ mod tests {
                 .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
                 .collect();
             let g: Vec<f32> = (0..n_feat).map(|_| rng.unit()).collect();
-            let c: Vec<f32> = x.iter().map(|&v| 0.63 * v).collect();
+            let c: Vec<f32> = x.iter().map(|&v| input_factor(0.37, v)).collect();
             let alpha_r = [0.05, -40.0, 1e-12][round % 3];
             let trace = (round / 2) % 2 == 0;
             let mut s_fast = LearnScratch::new(n_feat).unwrap();
             let mut s_slow = LearnScratch::new(n_feat).unwrap();
             s_fast.prepare(&m, alpha_r, trace);
             s_slow.prepare(&m, alpha_r, trace);
-            let k = Kernel::Avx2;
             assert!(try_learn(k, &mut fast, trace, &c, &g, 0.37, &mut s_fast));
             match trace {
                 true => packed::learn::<true>(&mut slow, &c, &g, 0.37, &mut s_slow),
@@ -417,6 +501,36 @@ mod tests {
                 bits(s_fast.inverse()),
                 bits(s_slow.inverse()),
                 "column sums, round {round}"
+            );
+
+            // The next step: eq. 14 over `x` (which `looked` kept) in eq. 1's pass over
+            // new inputs, then eq. 24 without it; against eq. 14 in eq. 24's pass.
+            let x2: Vec<f32> = (0..n_in).map(|_| rng.symmetric(2.0)).collect();
+            let pending = Some(PendingTrace { g: &g, kappa: 0.37 });
+            assert!(try_net_input(
+                k,
+                &mut fast,
+                inv,
+                &x2,
+                &mut z_fast,
+                &mut looked,
+                pending
+            ));
+            packed::net_input(&mut slow, inv, &x2, &mut z_slow);
+            assert_eq!(
+                bits(&z_fast),
+                bits(&z_slow),
+                "eq. 1 after eq. 14, round {round}"
+            );
+            s_fast.prepare(&m, alpha_r, true);
+            s_slow.prepare(&m, alpha_r, true);
+            assert!(try_learn(k, &mut fast, false, &c, &g, 0.37, &mut s_fast));
+            packed::learn::<true>(&mut slow, &c, &g, 0.37, &mut s_slow);
+            assert_eq!(fast, slow, "eq. 14 in eq. 1's pass, round {round}");
+            assert_eq!(
+                bits(s_fast.inverse()),
+                bits(s_slow.inverse()),
+                "round {round}"
             );
         }
     }

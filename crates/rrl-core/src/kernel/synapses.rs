@@ -12,6 +12,7 @@ use crate::kernel::blocks::{BLOCK_FEATURES, Blocked, load_n};
 use crate::kernel::dense;
 use crate::kernel::layout::Layout;
 use crate::kernel::learn_scratch::{self, LearnScratch};
+use crate::kernel::looked::{Looked, PendingTrace};
 use crate::kernel::packed::{self, Packed, SLOT_FEATURES};
 use crate::kernel::simd::Kernel;
 use crate::rule::eligibility::{self, Trace};
@@ -19,7 +20,9 @@ use crate::rule::hebbian::normalize;
 use crate::{Error, memory};
 
 /// The register-table passes of the kernel `k` (`packed_avx512`, `packed_avx2`) when
-/// it has them and the inputs fit; returns whether one ran.
+/// it has them and the inputs fit; returns whether one ran, and whether it applied
+/// the pending eq. 14 (`trace`): only the AVX2 pass keeps its lookups (`looked`) and
+/// applies it from them.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn fast_net_input(
@@ -28,9 +31,15 @@ fn fast_net_input(
     inv: Option<&[f32]>,
     x: &[f32],
     z: &mut [f32],
-) -> bool {
-    crate::kernel::packed_avx512::try_net_input(k, p, inv, x, z)
-        || crate::kernel::packed_avx2::try_net_input(k, p, inv, x, z)
+    looked: &mut Looked,
+    trace: Option<PendingTrace<'_>>,
+) -> (bool, bool) {
+    if crate::kernel::packed_avx512::try_net_input(k, p, inv, x, z) {
+        looked.forget();
+        return (true, false);
+    }
+    let ran = crate::kernel::packed_avx2::try_net_input(k, p, inv, x, z, looked, trace);
+    (ran, ran && trace.is_some())
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -51,8 +60,16 @@ fn fast_learn(
 /// No register-table passes off x86-64: the portable ones run.
 #[cfg(not(target_arch = "x86_64"))]
 #[inline(always)]
-fn fast_net_input(_: Kernel, _: &mut Packed, _: Option<&[f32]>, _: &[f32], _: &mut [f32]) -> bool {
-    false
+fn fast_net_input(
+    _: Kernel,
+    _: &mut Packed,
+    _: Option<&[f32]>,
+    _: &[f32],
+    _: &mut [f32],
+    _: &mut Looked,
+    _: Option<PendingTrace<'_>>,
+) -> (bool, bool) {
+    (false, false)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -85,12 +102,15 @@ pub(crate) enum Synapses {
         w: Blocked,
         e: Blocked,
     },
-    /// With scratch for `(1-κ)·I_i` of the pending trace, and for Z, G and M in the
-    /// packed layout's order (`order`).
+    /// With scratch for `(1-κ)·I_i` of the pending trace, for Z, G and M in the
+    /// packed layout's order (`order`), the inputs each row looked up (`looked`), and
+    /// whether this step's eq. 1 pass has applied the pending eq. 14 (`traced`).
     Packed {
         p: Packed,
         c: Vec<f32>,
         by_position: ByPosition,
+        looked: Looked,
+        traced: bool,
     },
 }
 
@@ -133,7 +153,15 @@ impl Synapses {
             g: zeros()?,
             m: zeros()?,
         };
-        Ok(Synapses::Packed { p, c, by_position })
+        let looked = Looked::new(p.n_rows(), p.n_in())?;
+        let traced = false;
+        Ok(Synapses::Packed {
+            p,
+            c,
+            by_position,
+            looked,
+            traced,
+        })
     }
 
     fn dense(w: &[f32], e: &[f32], n_in: usize) -> Result<Self, Error> {
@@ -153,18 +181,46 @@ impl Synapses {
     }
 
     /// Eq. 1 without the noise, after the previous step's eq. 12 when `inv` is given.
+    /// Returns whether the pass also applied the pending eq. 14 (`trace`, with G by
+    /// feature): the AVX2 packed pass does when it kept the lookups of the trace's
+    /// inputs (`looked`); then [`Synapses::learn`] is to be called without it.
     #[inline(always)]
-    pub(crate) fn net_input(&mut self, k: Kernel, inv: Option<&[f32]>, x: &[f32], z: &mut [f32]) {
-        match self {
-            Synapses::Dense { w, .. } => dense::net_input(w, inv, x, z),
-            Synapses::Packed { p, by_position, .. } => {
-                let zp = &mut by_position.z;
-                if !fast_net_input(k, p, inv, x, zp) {
-                    packed::net_input(p, inv, x, zp)
-                }
-                p.order().scatter(zp, z);
+    pub(crate) fn net_input(
+        &mut self,
+        k: Kernel,
+        inv: Option<&[f32]>,
+        trace: Option<Trace<'_>>,
+        x: &[f32],
+        z: &mut [f32],
+    ) -> bool {
+        let (p, at, looked, traced) = match self {
+            Synapses::Dense { w, .. } => {
+                dense::net_input(w, inv, x, z);
+                return false;
             }
+            Synapses::Packed {
+                p,
+                by_position,
+                looked,
+                traced,
+                ..
+            } => (p, by_position, looked, traced),
+        };
+        let pending = trace.filter(|t| looked.holds(t.inputs)).map(|t| {
+            p.order().gather(t.g, &mut at.g);
+            PendingTrace {
+                g: &at.g,
+                kappa: t.kappa,
+            }
+        });
+        let ran;
+        (ran, *traced) = fast_net_input(k, p, inv, x, &mut at.z, looked, pending);
+        if !ran {
+            looked.forget();
+            packed::net_input(p, inv, x, &mut at.z);
         }
+        p.order().scatter(&at.z, z);
+        *traced
     }
 
     /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
@@ -179,11 +235,17 @@ impl Synapses {
         alpha_r: f32,
         scratch: &mut LearnScratch,
     ) -> bool {
-        let (p, c, at) = match self {
+        let (p, c, at, traced) = match self {
             Synapses::Dense { w, e } => {
                 return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
             }
-            Synapses::Packed { p, c, by_position } => (p, c, by_position),
+            Synapses::Packed {
+                p,
+                c,
+                by_position,
+                traced,
+                ..
+            } => (p, c, by_position, core::mem::take(traced)),
         };
         let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
@@ -195,7 +257,8 @@ impl Synapses {
         } else {
             p.order().gather(m, &mut at.m);
         }
-        scratch.prepare(&at.m, alpha_r, trace.is_some()); // the trace leaves e clean
+        // The trace, here or in this step's eq. 1 pass, leaves e clean.
+        scratch.prepare(&at.m, alpha_r, trace.is_some() || traced);
         if !fast_learn(k, p, trace.is_some(), c, g, kappa, scratch) {
             match trace {
                 Some(_) => packed::learn::<true>(p, c, g, kappa, scratch),
@@ -260,9 +323,10 @@ mod tests {
     use crate::rule::eligibility::flush;
 
     /// One round of every pass on both layouts and every kernel: net input with and
-    /// without a pending scale, eq. 24 with and without a pending trace, rates that
-    /// empty some columns (the reset), and the dense write-back. Returns all the bits.
-    fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> Vec<u32> {
+    /// without a pending scale, eq. 14 pending or not (applied in eq. 1's pass or in
+    /// eq. 24's), rates that empty some columns (the reset), and the dense write-back.
+    /// Returns all the bits, and how many times eq. 1's pass applied eq. 14.
+    fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> (Vec<u32>, usize) {
         let n_feat = 70;
         let mut rng = NoiseRng::seed_from_u64(seed);
         let mask: Vec<bool> = (0..n_in * n_feat).map(|_| rng.bernoulli(0.3)).collect();
@@ -283,17 +347,22 @@ mod tests {
         let g: Vec<f32> = (0..n_feat)
             .map(|_| rng.unit() * f32::from(u8::from(rng.bernoulli(0.5))))
             .collect();
-        let (mut out, mut pending) = (Vec::new(), false);
+        let (mut out, mut pending, mut in_eq1) = (Vec::new(), false, 0);
+        let mut prev: Option<Vec<f32>> = None; // the inputs of a pending eq. 14
+        fn over<'a>(inputs: &'a [f32], g: &'a [f32]) -> Trace<'a> {
+            let kappa = 0.37;
+            Trace { inputs, g, kappa }
+        }
         for round in 0..6 {
             let x: Vec<f32> = (0..n_in).map(|_| rng.symmetric(2.0)).collect();
             let mut z = vec![0.0; n_feat];
             let inv = pending.then(|| scratch.inverse().to_vec());
-            syn.net_input(k, inv.as_deref(), &x, &mut z);
-            let trace = (round % 2 == 1).then_some(Trace {
-                inputs: &x,
-                g: &g,
-                kappa: 0.37,
-            });
+            // As the step does: a pending eq. 14 in eq. 1's pass where the layout and
+            // kernel can (`looked`), else in eq. 24's.
+            let trace = prev.as_deref().map(|x| over(x, &g));
+            let traced = syn.net_input(k, inv.as_deref(), trace, &x, &mut z);
+            in_eq1 += usize::from(traced);
+            let trace = if traced { None } else { trace };
             let alpha_r = [0.05, -40.0, 1e-12][round % 3];
             // As the step does: eq. 12's scale is left pending unless a column emptied.
             pending = !syn.learn(k, trace, &m, alpha_r, &mut scratch);
@@ -301,16 +370,12 @@ mod tests {
                 syn.normalize(&mask, &fan, &scratch);
                 out.push(u32::MAX); // marks a reset
             }
+            // A trace over this round's inputs is left pending after the odd rounds.
+            prev = (round % 2 == 1).then(|| x.clone());
             let (mut wd, mut ed) = (vec![9.0; mask.len()], vec![9.0; mask.len()]);
-            // The write-back with this step's work pending (its scale, and a trace over
-            // `x` and `g` as the step would leave it).
+            // The write-back with this step's work pending.
             let inv = pending.then(|| scratch.inverse());
-            let next = Trace {
-                inputs: &x,
-                g: &g,
-                kappa: 0.37,
-            };
-            syn.write_dense(inv, Some(next), &mut wd, &mut ed);
+            syn.write_dense(inv, prev.as_deref().map(|x| over(x, &g)), &mut wd, &mut ed);
             out.extend(
                 z.iter()
                     .chain(&wd)
@@ -319,7 +384,7 @@ mod tests {
                     .map(|v| v.to_bits()),
             );
         }
-        out
+        (out, in_eq1)
     }
 
     impl Synapses {
@@ -338,12 +403,18 @@ mod tests {
     fn both_layouts_give_the_same_bits_under_every_kernel() {
         let mut resets = 0;
         for (n_in, seed) in [(2, 1), (5, 1), (22, 2), (32, 3), (40, 4)] {
-            let dense = passes(Layout::Dense, Kernel::Portable, n_in, seed);
+            let (dense, _) = passes(Layout::Dense, Kernel::Portable, n_in, seed);
             resets += dense.iter().filter(|&&b| b == u32::MAX).count();
             for k in Kernel::available() {
                 for layout in [Layout::Dense, Layout::Packed] {
-                    let same = passes(layout, k, n_in, seed) == dense;
-                    assert!(same, "{layout:?} under {k:?} differs, {n_in} inputs");
+                    let (bits, in_eq1) = passes(layout, k, n_in, seed);
+                    assert!(
+                        bits == dense,
+                        "{layout:?} under {k:?} differs, {n_in} inputs"
+                    );
+                    // The AVX2 packed pass applies both pending traces in eq. 1's pass.
+                    let keeps = layout == Layout::Packed && k.has_avx2_only() && n_in <= 32;
+                    assert_eq!(in_eq1, if keeps { 2 } else { 0 }, "{layout:?}, {k:?}");
                 }
             }
         }

@@ -32,12 +32,19 @@ impl Network {
         };
 
         // 1. Net input (eq. 1): Z_j = Σ_i W_ij I_i + ν_j, in the pass that first applies
-        // the previous step's pending division of eq. 12 (`deferred`). That changes
-        // nothing a reader of the state can see, so it may precede a refused step.
+        // the previous step's pending division of eq. 12 (`deferred`), and its eq. 14
+        // where the pass can (`looked`). That changes nothing a reader of the state can
+        // see, so it may precede a refused step.
         let inv = weights.deferred.pending_scale();
+        let trace = weights.deferred.pending_trace(&state.g, self.kappa);
         let k = self.kernel;
-        weights.synapses.net_input(k, inv, inputs, &mut buf.z);
+        let traced = weights
+            .synapses
+            .net_input(k, inv, trace, inputs, &mut buf.z);
         weights.deferred.scale_applied();
+        if traced {
+            weights.deferred.trace_applied();
+        }
         self.rng.add_symmetric(c.noise_f, &mut buf.z, &mut buf.bits);
         if !all_finite(&buf.z) {
             return Err(Error::NumericalOverflow { quantity: "z" });
