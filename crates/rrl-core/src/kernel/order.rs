@@ -73,18 +73,18 @@ impl FeatureOrder {
         }
     }
 
-    /// [`FeatureOrder::gather`] for the features `changed` only: the other positions of
-    /// `by_position` keep what they hold (their values have not changed).
+    /// [`FeatureOrder::gather`] of two arrays in one pass (one index read for both).
     #[inline(always)]
-    pub(crate) fn gather_some(&self, by_feature: &[f32], changed: &[u32], by_position: &mut [f32]) {
-        for &j in changed {
-            let j = j as usize;
-            let (Some(&p), Some(&v)) = (self.by_feature.get(j), by_feature.get(j)) else {
-                continue; // not reached: `changed` lists features
-            };
-            if let Some(dst) = by_position.get_mut(p as usize) {
-                *dst = v;
-            }
+    pub(crate) fn gather_pair(&self, by_feature: [&[f32]; 2], by_position: [&mut [f32]; 2]) {
+        let [a, b] = by_feature;
+        debug_assert!(a.len().min(b.len()) >= self.len());
+        let Some(last) = a.len().min(b.len()).checked_sub(1) else {
+            return;
+        };
+        let [da, db] = by_position;
+        for ((da, db), &j) in da.iter_mut().zip(db.iter_mut()).zip(&self.by_position) {
+            let j = within(j, last);
+            (*da, *db) = (a[j], b[j]);
         }
     }
 
@@ -136,11 +136,11 @@ mod tests {
         let mut by_position = [9.0; 6]; // one padding position, kept
         order.gather(&by_feature, &mut by_position);
         assert_eq!(by_position, [13.0, 11.0, 10.0, 12.0, 14.0, 9.0]);
-        // Features 0 and 3 change: only their positions (2 and 0) are rewritten.
-        let changed = [20.0, 11.0, 12.0, 23.0, 14.0];
-        order.gather_some(&changed, &[0, 3], &mut by_position);
-        assert_eq!(by_position, [23.0, 11.0, 20.0, 12.0, 14.0, 9.0]);
-        order.gather(&by_feature, &mut by_position);
+        let twice = by_feature.map(|v| 2.0 * v);
+        let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
+        order.gather_pair([&by_feature, &twice], [&mut a, &mut b]);
+        let want = [13.0, 11.0, 10.0, 12.0, 14.0];
+        assert_eq!((a, b), (want, want.map(|v| 2.0 * v)));
         let mut back = [0.0; 5];
         order.scatter(&by_position, &mut back);
         assert_eq!(back, by_feature);

@@ -103,16 +103,14 @@ pub(crate) enum Synapses {
         e: Blocked,
     },
     /// With scratch for `(1-κ)·I_i` of the pending trace, for Z, G and M in the
-    /// packed layout's order (`order`), the inputs each row looked up (`looked`),
-    /// whether this step's eq. 1 pass has applied the pending eq. 14 (`traced`), and
-    /// whether `by_position.m` holds the M of the last [`Synapses::learn`] (`m_kept`).
+    /// packed layout's order (`order`), the inputs each row looked up (`looked`), and
+    /// whether this step's eq. 1 pass has applied the pending eq. 14 (`traced`).
     Packed {
         p: Packed,
         c: Vec<f32>,
         by_position: ByPosition,
         looked: Looked,
         traced: bool,
-        m_kept: bool,
     },
 }
 
@@ -156,14 +154,13 @@ impl Synapses {
             m: zeros()?,
         };
         let looked = Looked::new(p.n_rows(), p.n_in())?;
-        let (traced, m_kept) = (false, false);
+        let traced = false;
         Ok(Synapses::Packed {
             p,
             c,
             by_position,
             looked,
             traced,
-            m_kept,
         })
     }
 
@@ -229,20 +226,16 @@ impl Synapses {
     /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
     /// given, as `dense::learn_in`; returns whether a column summed to 0. `m` and the
     /// trace's G are by feature; `scratch` ends in the layout's order (`order`).
-    /// `changed` lists the features whose M may differ from the last call's `m` (the
-    /// packed layout keeps M in its order and moves only those; a layout built since
-    /// moves all of it).
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
         k: Kernel,
         trace: Option<Trace<'_>>,
         m: &[f32],
-        changed: &[u32],
         alpha_r: f32,
         scratch: &mut LearnScratch,
     ) -> bool {
-        let (p, c, at, traced, m_kept) = match self {
+        let (p, c, at, traced) = match self {
             Synapses::Dense { w, e } => {
                 return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
             }
@@ -251,21 +244,18 @@ impl Synapses {
                 c,
                 by_position,
                 traced,
-                m_kept,
                 ..
-            } => (p, c, by_position, core::mem::take(traced), m_kept),
+            } => (p, c, by_position, core::mem::take(traced)),
         };
-        match core::mem::replace(m_kept, true) {
-            true => p.order().gather_some(m, changed, &mut at.m),
-            false => p.order().gather(m, &mut at.m),
-        }
         let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
                 *ci = eligibility::input_factor(t.kappa, x);
             }
-            p.order().gather(t.g, &mut at.g);
+            p.order().gather_pair([m, t.g], [&mut at.m, &mut at.g]);
             (g, kappa) = (&at.g, t.kappa);
+        } else {
+            p.order().gather(m, &mut at.m);
         }
         // The trace, here or in this step's eq. 1 pass, leaves e clean.
         scratch.prepare(&at.m, alpha_r, trace.is_some() || traced);
@@ -351,7 +341,7 @@ mod tests {
             .collect();
         let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in).unwrap();
         let mut scratch = LearnScratch::new(n_feat).unwrap();
-        let mut m: Vec<f32> = (0..n_feat)
+        let m: Vec<f32> = (0..n_feat)
             .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
             .collect();
         let g: Vec<f32> = (0..n_feat)
@@ -375,12 +365,7 @@ mod tests {
             let trace = if traced { None } else { trace };
             let alpha_r = [0.05, -40.0, 1e-12][round % 3];
             // As the step does: eq. 12's scale is left pending unless a column emptied.
-            // M changes where eq. 21-23 would: a few features each round, listed.
-            let changed: Vec<u32> = (0..3).map(|_| rng.index(n_feat) as u32).collect();
-            for &j in &changed {
-                m[j as usize] = [1.0, 0.5, 1e-30][rng.index(3)];
-            }
-            pending = !syn.learn(k, trace, &m, &changed, alpha_r, &mut scratch);
+            pending = !syn.learn(k, trace, &m, alpha_r, &mut scratch);
             if !pending {
                 syn.normalize(&mask, &fan, &scratch);
                 out.push(u32::MAX); // marks a reset

@@ -151,8 +151,7 @@ impl Network {
             let m = &buf.modulation;
             let (d, syn) = (&mut weights.deferred, &mut weights.synapses);
             let (trace, learn_in) = d.for_learning(&state.g, self.kappa);
-            // M changed only where 7.3 accumulated (the previous step's active features).
-            let empty_column = syn.learn(k, trace, m, act_prev, c.alpha * r_ctrl, learn_in);
+            let empty_column = syn.learn(k, trace, m, c.alpha * r_ctrl, learn_in);
             if empty_column {
                 syn.normalize(&state.mask_in, &buf.fan_in, &d.learn);
             }
