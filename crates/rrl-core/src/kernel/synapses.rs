@@ -147,11 +147,14 @@ impl Synapses {
     fn packed(p: Packed) -> Result<Self, Error> {
         let c = memory::filled(0.0, p.n_in(), "n_inputs")?;
         let n = p.order().len();
-        let zeros = || memory::filled(0.0, n, memory::FEATURES);
+        let zeros = |n| memory::filled(0.0, n, memory::FEATURES);
+        // Z and G padded to whole blocks, so that the passes read and write every block
+        // in place (the padding stays 0). M is not: the rates are computed over it.
+        let whole = n.div_ceil(SLOT_FEATURES) * SLOT_FEATURES;
         let by_position = ByPosition {
-            z: zeros()?,
-            g: zeros()?,
-            m: zeros()?,
+            z: zeros(whole)?,
+            g: zeros(whole)?,
+            m: zeros(n)?,
         };
         let looked = Looked::new(p.n_rows(), p.n_in())?;
         let traced = false;
