@@ -69,12 +69,8 @@ impl Deferred {
         self.inputs.copy_from_slice(inputs);
     }
 
-    /// Eq. 14 has been applied (by eq. 1's pass, `looked`).
-    pub(crate) fn trace_applied(&mut self) {
-        self.trace = false;
-    }
-
-    /// e is 0 (`reset_traces`): no trace is pending; a pending scale stays.
+    /// No trace is pending any more: e was set to 0 (`reset_traces`), or eq. 1's pass
+    /// applied it (`looked`). A pending scale stays.
     pub(crate) fn drop_trace(&mut self) {
         self.trace = false;
     }

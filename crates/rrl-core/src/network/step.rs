@@ -43,7 +43,7 @@ impl Network {
             .net_input(k, inv, trace, inputs, &mut buf.z);
         weights.deferred.scale_applied();
         if traced {
-            weights.deferred.trace_applied();
+            weights.deferred.drop_trace(); // applied, not pending
         }
         self.rng.add_symmetric(c.noise_f, &mut buf.z, &mut buf.bits);
         if !all_finite(&buf.z) {
