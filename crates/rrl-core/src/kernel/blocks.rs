@@ -140,14 +140,9 @@ impl Blocked {
     }
 
     /// Block `b` of row `r`.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn block(&self, r: usize, b: usize) -> &[f32; BLOCK_FEATURES] {
         &self.data[b * self.rows + r].0
-    }
-
-    #[inline(always)]
-    pub(crate) fn block_mut(&mut self, r: usize, b: usize) -> &mut [f32; BLOCK_FEATURES] {
-        &mut self.data[b * self.rows + r].0
     }
 
     /// Block `b` of every row, as a slice (`rows` blocks).

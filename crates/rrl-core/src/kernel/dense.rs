@@ -120,6 +120,11 @@ fn learn_blocks<const TRACE: bool>(
 /// cut-off is at most 2^-100 (|a_j| ≥ 2^-26): then `significant(e, cut)` is `e`. In
 /// the paper's runs that holds for every block nearly always (a_j = α·R'·M_j is far
 /// above 2^-26 unless R' is nearly 0 or a feature has all but frozen).
+///
+/// A row whose input is 0 (W's silent inputs; every row of e' but the chosen action's,
+/// eq. 15) takes eq. 14's decay alone, `flush(κ·e)`: with `c = 0` the term `c·G_j·W_ij`
+/// is ±0 (G and W are finite), and `κ·e + ±0` is `κ·e`, or ±0 where `κ·e` is ±0, which
+/// the flush makes +0 either way: the same bits as the whole of eq. 14.
 #[inline(always)]
 fn learn_block<'a, const TRACE: bool, const CUT: bool>(
     rows: impl Iterator<Item = (&'a mut Lanes, &'a mut Lanes)>,
@@ -132,22 +137,58 @@ fn learn_block<'a, const TRACE: bool, const CUT: bool>(
     let mut s: Lanes = [0.0; BLOCK_FEATURES];
     for (i, (w_b, e_b)) in rows.enumerate() {
         let c = eligibility::input_factor(kappa, inputs.get(i).copied().unwrap_or(0.0));
-        for l in 0..BLOCK_FEATURES {
-            if TRACE {
-                e_b[l] = eligibility::trace(e_b[l], c, g[l], w_b[l], kappa); // eq. 14
-            }
-            let e = if CUT {
-                significant(e_b[l], cut[l])
-            } else {
-                e_b[l]
-            };
-            w_b[l] = update(w_b[l], rate[l], e); // eq. 24
+        let row = Row {
+            rate,
+            cut,
+            g,
+            c,
+            kappa,
+        };
+        match (TRACE, c == 0.0) {
+            (false, _) => row.learn::<false, false, CUT>(w_b, e_b),
+            (true, true) => row.learn::<true, true, CUT>(w_b, e_b),
+            (true, false) => row.learn::<true, false, CUT>(w_b, e_b),
         }
         for (s, &wij) in s.iter_mut().zip(w_b.iter()) {
             *s += wij;
         }
     }
     s
+}
+
+/// What one row of a block of [`learn_block`] needs besides its W and e.
+struct Row<'a> {
+    rate: &'a Lanes,
+    cut: &'a Lanes,
+    g: &'a Lanes,
+    /// Eq. 14's input factor `(1-κ)·I_i` of the row.
+    c: f32,
+    kappa: f32,
+}
+
+impl Row<'_> {
+    /// Eq. 14 when `TRACE` (its decay alone when `DECAY`: the row's input is 0), then
+    /// eq. 24, on one row of a block.
+    #[inline(always)]
+    fn learn<const TRACE: bool, const DECAY: bool, const CUT: bool>(
+        &self,
+        w_b: &mut Lanes,
+        e_b: &mut Lanes,
+    ) {
+        for l in 0..BLOCK_FEATURES {
+            if TRACE && DECAY {
+                e_b[l] = eligibility::decay(e_b[l], self.kappa); // eq. 14, I_i = 0
+            } else if TRACE {
+                e_b[l] = eligibility::trace(e_b[l], self.c, self.g[l], w_b[l], self.kappa); // eq. 14
+            }
+            let e = if CUT {
+                significant(e_b[l], self.cut[l])
+            } else {
+                e_b[l]
+            };
+            w_b[l] = update(w_b[l], self.rate[l], e); // eq. 24
+        }
+    }
 }
 
 /// The second half of eq. 12: `W_ij ← W_ij · (1/s_j)` (flushed like the traces), and,

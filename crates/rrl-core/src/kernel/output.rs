@@ -2,6 +2,13 @@
 //! runs along the contiguous feature axis: the votes (eq. 4), the update and
 //! normalisation (eq. 25, 13) and the eligibility (eq. 15).
 //!
+//! Eq. 15 is left pending at the end of a step and applied in the next step's pass of
+//! eq. 25, which reads W' and e' anyway, as `deferred` does with eq. 14 for W: the
+//! pending trace is the chosen action's row of eq. 14's form (inputs one-hot on the
+//! action, the G that the state keeps until the next step ends), with the arithmetic
+//! it would have had at once, so the bits are the same. A read of the state applies it
+//! in the write-back ([`Output::to_dense`]); `reset_traces` drops it.
+//!
 //! MODEL.md §1.1's `w_out` / `elig_out` are `[n_feat, n_act]` (feature-major); here they are
 //! transposed, `[n_act, n_feat]`, the same shape as W's `[n_in, n_feat]`. Row j of W'
 //! is column j here, so eq. 13's row sum `Σ_k W'_jk` is accumulated over k in the
@@ -11,10 +18,10 @@
 
 use alloc::vec::Vec;
 
-use crate::kernel::blocks::{BLOCK_FEATURES, Blocked, load};
+use crate::kernel::blocks::{BLOCK_FEATURES, Blocked};
 use crate::kernel::dense;
 use crate::kernel::learn_scratch::LearnScratch;
-use crate::rule::eligibility;
+use crate::rule::eligibility::{self, Trace};
 use crate::rule::projection::accumulate;
 use crate::{Error, memory};
 
@@ -30,6 +37,13 @@ pub(crate) struct Output {
     /// Every e' is 0 or at least 2^-100 in magnitude: true once eq. 15 (which flushes)
     /// has written them all; false for e' handed in from outside until then.
     clean: bool,
+    /// κ' = exp(-1/τ') (eq. 15).
+    kappa: f32,
+    /// Whether the last step's eq. 15 is still to be applied to e'.
+    pending: bool,
+    /// The inputs of the pending eq. 15 in eq. 14's form: 1 for the action it chose, 0
+    /// for the others (`n_act` long).
+    chosen: Vec<f32>,
 }
 
 /// `dst[c * rows + r] = src[r * cols + c]`.
@@ -42,12 +56,14 @@ fn transpose<T: Copy>(src: &[T], rows: usize, cols: usize, dst: &mut [T]) {
 }
 
 impl Output {
-    /// From MODEL.md §1.1's feature-major `w_out`, `elig_out`, `mask_out`.
+    /// From MODEL.md §1.1's feature-major `w_out`, `elig_out`, `mask_out`, with eq. 15's
+    /// decay `kappa` (κ'); nothing pending.
     pub(crate) fn from_dense(
         w: &[f32],
         e: &[f32],
         mask: &[bool],
         n_feat: usize,
+        kappa: f32,
     ) -> Result<Self, Error> {
         let n_act = w.len() / n_feat.max(1);
         let what = memory::SYNAPSES_OUT;
@@ -56,20 +72,45 @@ impl Output {
             e: Blocked::from_columns(e, n_act, n_feat, what)?,
             mask: memory::filled(false, mask.len(), what)?,
             clean: false,
+            kappa,
+            pending: false,
+            chosen: memory::filled(0.0, n_act, what)?,
         };
         transpose(mask, n_feat, n_act, &mut out.mask);
         Ok(out)
     }
 
-    /// Write W' and e' back in MODEL.md §1.1's feature-major layout.
-    pub(crate) fn to_dense(&self, w: &mut [f32], e: &mut [f32]) {
+    /// Write W' and e' back in MODEL.md §1.1's feature-major layout, e' with the pending
+    /// eq. 15 applied over `g` (the state's G, which the pending trace was left with).
+    pub(crate) fn to_dense(&self, g: &[f32], w: &mut [f32], e: &mut [f32]) {
         self.w.to_columns(w);
         self.e.to_columns(e);
+        if !self.pending {
+            return;
+        }
+        let (n_act, kappa) = (self.w.rows().max(1), self.kappa);
+        let rows = w.chunks_exact(n_act).zip(e.chunks_exact_mut(n_act));
+        for ((w_j, e_j), &gj) in rows.zip(g) {
+            for ((&wjk, ejk), &x) in w_j.iter().zip(e_j).zip(&self.chosen) {
+                let c = eligibility::input_factor(kappa, x);
+                *ejk = if x == 0.0 {
+                    eligibility::decay(*ejk, kappa)
+                } else {
+                    eligibility::trace(*ejk, c, gj, wjk, kappa)
+                }; // eq. 15
+            }
+        }
     }
 
-    /// `reset_traces`: e' = 0.
+    /// `reset_traces`: e' = 0, and nothing pending.
     pub(crate) fn reset_traces(&mut self) {
         self.e.fill_zero();
+        self.pending = false;
+    }
+
+    /// Whether an eq. 15 is pending (`Output::defer_trace`).
+    pub(crate) fn has_trace(&self) -> bool {
+        self.pending
     }
 
     /// Eq. 4 without the noise: `A_k = Σ_j W'_jk G_j`, summed in feature order over the
@@ -119,43 +160,39 @@ impl Output {
 
     /// Eq. 25 then eq. 13: `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row of
     /// W' (column here) divided by its sum; a row summing to 0 is reset to `1/b'_j` on
-    /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`dense`).
+    /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`dense`). The pass first
+    /// applies the last step's pending eq. 15, over that step's G (`g`, the state's).
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
+        g: &[f32],
         m: &[f32],
         alpha_r: f32,
         fan: &[u32],
         scratch: &mut LearnScratch,
     ) {
         let (w, e) = (&mut self.w, &mut self.e);
-        let empty = dense::learn_in(w, e, None, self.clean, m, alpha_r, scratch);
+        let trace = self.pending.then_some(Trace {
+            inputs: &self.chosen,
+            g,
+            kappa: self.kappa,
+        });
+        let empty = dense::learn_in(w, e, trace, self.clean, m, alpha_r, scratch);
+        self.clean |= self.pending; // the trace flushed every e'
+        self.pending = false;
         dense::normalize_in(w, &self.mask, fan, scratch, empty);
     }
 
-    /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'):
+    /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'),
+    /// left pending for the next step's [`Output::learn`] (or a read of the state):
     /// `rule::eligibility::trace` with `c = 1-κ'` on the action's row, and
     /// `rule::eligibility::decay` on the others, where the second term is exactly 0.
-    #[inline(always)]
-    pub(crate) fn trace(&mut self, g: &[f32], action: usize, kappa: f32) {
-        self.clean = true;
-        let one_minus = eligibility::input_factor(kappa, 1.0); // 1-κ′
-        for b in 0..self.e.nb() {
-            let gb: [f32; BLOCK_FEATURES] = load(g, b);
-            for k in 0..self.e.rows() {
-                let e = self.e.block_mut(k, b);
-                if k == action {
-                    let w = self.w.block(k, b);
-                    for l in 0..BLOCK_FEATURES {
-                        e[l] = eligibility::trace(e[l], one_minus, gb[l], w[l], kappa);
-                    }
-                } else {
-                    for el in e.iter_mut() {
-                        *el = eligibility::decay(*el, kappa);
-                    }
-                }
-            }
+    /// The G it is applied with is the state's until the next step ends: this step's.
+    pub(crate) fn defer_trace(&mut self, action: usize) {
+        for (k, x) in self.chosen.iter_mut().enumerate() {
+            *x = if k == action { 1.0 } else { 0.0 };
         }
+        self.pending = true;
     }
 }
 
@@ -167,10 +204,10 @@ mod tests {
     fn eq15_by_hand_and_the_dense_round_trip() {
         // 2 features × 2 actions, feature-major as MODEL.md §1.1 stores them.
         let (w, e) = ([0.5, 0.5, 0.25, 0.75], [1.0, 1.0, 0.0, 0.0]);
-        let mut out = Output::from_dense(&w, &e, &[true; 4], 2).unwrap();
-        out.trace(&[0.8, 0.4], 1, 0.5);
+        let mut out = Output::from_dense(&w, &e, &[true; 4], 2, 0.5).unwrap();
+        out.defer_trace(1);
         let (mut w2, mut e2) = ([0.0; 4], [0.0; 4]);
-        out.to_dense(&mut w2, &mut e2);
+        out.to_dense(&[0.8, 0.4], &mut w2, &mut e2);
         assert_eq!(w2, w);
         assert_eq!(e2, [0.5, 0.5 + 0.5 * 0.8 * 0.5, 0.0, 0.5 * 0.4 * 0.75]);
         let mut a = [0.0; 2];

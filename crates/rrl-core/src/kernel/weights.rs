@@ -38,19 +38,19 @@ impl Weights {
         Ok(Self {
             synapses,
             deferred: Deferred::new(n_in, n_feat)?,
-            output: Output::from_dense(w, e, mask, n_feat)?,
+            output: Output::from_dense(w, e, mask, n_feat, config.kappa_out())?,
         })
     }
 
     /// Writes W, e (with what the last step deferred; eq. 14 over the state's `g`
-    /// with `kappa`), W' and e' into the dense arrays of `s`, which have their
-    /// MODEL.md §1.1 sizes.
+    /// with `kappa`), W' and e' (with the pending eq. 15 over the same `g`) into the
+    /// dense arrays of `s`, which have their MODEL.md §1.1 sizes.
     pub(crate) fn write_dense(&self, s: &mut NetworkState, kappa: f32) {
         let d = &self.deferred;
         let (inv, trace) = (d.pending_scale(), d.pending_trace(&s.g, kappa));
         self.synapses
             .write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
-        self.output.to_dense(&mut s.w_out, &mut s.elig_out);
+        self.output.to_dense(&s.g, &mut s.w_out, &mut s.elig_out);
     }
 
     /// e and e' become 0 (`reset_traces`); W's pending scale stays.

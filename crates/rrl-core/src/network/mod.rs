@@ -28,7 +28,6 @@ pub struct Network {
     weights: Weights,
     rng: NoiseRng,
     kappa: f32,
-    kappa_out: f32,
     r_internal: f32,
     prediction: f32,
     learned: bool,
@@ -82,7 +81,6 @@ impl Network {
         Ok(Self {
             weights: Weights::from_state(&config, &state, kernel, None)?,
             kappa: config.kappa(),
-            kappa_out: config.kappa_out(),
             config,
             view: StateView::stale(snapshot::without_step_copies(state)),
             rng,

@@ -98,7 +98,6 @@ impl Clone for Network {
             weights: self.weights.clone(),
             rng: self.rng.clone(),
             kappa: self.kappa,
-            kappa_out: self.kappa_out,
             r_internal: self.r_internal,
             prediction: self.prediction,
             learned: self.learned,

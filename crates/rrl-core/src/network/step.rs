@@ -156,11 +156,11 @@ impl Network {
                 syn.normalize(&state.mask_in, &buf.fan_in, &d.learn);
             }
             d.learned(empty_column);
-            // 7.5 Output weights (eq. 25, 13).
+            // 7.5 Output weights (eq. 25, 13), in the pass that first applies the
+            // previous step's pending eq. 15 (`output`).
             let alpha_r = c.alpha_out * r_ctrl;
-            weights
-                .output
-                .learn(m, alpha_r, &buf.fan_out, &mut buf.learn_out);
+            let (g, fan) = (&state.g, &buf.fan_out);
+            weights.output.learn(g, m, alpha_r, fan, &mut buf.learn_out);
         }
 
         // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.
@@ -183,11 +183,13 @@ impl Network {
         }
 
         // 9. Eligibility (eq. 14-15) with the updated weights. Eq. 14 is left to the
-        // next step's pass over W and e (`deferred`); without a previous step nothing
-        // was pending (a reset drops the pending trace with e).
+        // next step's pass over W and e (`deferred`), eq. 15 to its pass over W' and
+        // e' (`output`), both over the G that step 11 keeps; without a previous step
+        // nothing was pending (a reset drops the pending traces with e and e').
         debug_assert!(self.learned || !weights.deferred.has_trace());
+        debug_assert!(!weights.output.has_trace());
         weights.deferred.defer_trace(inputs);
-        weights.output.trace(&buf.g_new, action, self.kappa_out);
+        weights.output.defer_trace(action);
         // 10. Predictor trace (B.8).
         predictor::trace(&mut state.pred_trace, &buf.g_new, c.upsilon);
         // 11. Remember P under the updated W̄, G, the action; A.2's running maximum.

@@ -48,7 +48,9 @@ pub(crate) fn trace(e: f32, c: f32, g: f32, w: f32, kappa: f32) -> f32 {
     flush(kappa * e + c * g * w)
 }
 
-/// Eq. 15 on the rows of the actions not chosen (Â_k = 0): `e'_jk ← flush(κ′·e'_jk)`.
+/// Eq. 15 on the rows of the actions not chosen (Â_k = 0): `e'_jk ← flush(κ′·e'_jk)`;
+/// likewise eq. 14 on the row of an input that is 0 (`kernel::dense` shows it is the
+/// same bits as [`trace`] with `c = 0`).
 #[inline(always)]
 pub(crate) fn decay(e: f32, kappa: f32) -> f32 {
     flush(kappa * e)
