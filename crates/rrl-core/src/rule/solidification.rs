@@ -33,40 +33,45 @@ pub(crate) fn accumulate(
     }
     let (lanes, tail) = act_prev.as_chunks::<LANES>();
     for js in lanes {
-        accumulate_lanes(solid, modulation, g_prev, js, r_pos, accum_rate);
+        accumulate_lanes(solid, modulation, g_prev, js, LANES, r_pos, accum_rate);
     }
-    for &j in tail {
-        let j = j as usize;
-        let before = solid[j];
-        solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
-        if solid[j] != before {
-            modulation[j] = plasticity(solid[j], accum_rate); // unchanged R̄, unchanged M
-        }
+    // The last few in one more vector, its spare lanes repeating a real feature that
+    // they leave alone.
+    if let Some(&first) = tail.first() {
+        let mut js = [first; LANES];
+        js[..tail.len()].copy_from_slice(tail);
+        accumulate_lanes(solid, modulation, g_prev, &js, tail.len(), r_pos, accum_rate);
     }
 }
 
 /// Active features taken together by [`accumulate`].
 const LANES: usize = 8;
 
-/// [`accumulate`] for eight distinct active features `js`: eq. 21-22 for each, then
-/// eq. 23 for all eight at once where any R̄ changed and is not past the floor (the
-/// same values as [`plasticity`], lane by lane; tested).
+/// [`accumulate`] for the active features `js[..n]`, all distinct: eq. 21-22 for
+/// each, then eq. 23 for all eight lanes at once where any R̄ changed and is not past
+/// the floor (the same values as [`plasticity`], lane by lane; tested). The lanes
+/// from `n` on change nothing.
 #[inline(always)]
 fn accumulate_lanes(
     solid: &mut [f32],
     modulation: &mut [f32],
     g_prev: &[f32],
     js: &[u32; LANES],
+    n: usize,
     r_pos: f32,
     accum_rate: f32,
 ) {
     let (mut x, mut changed) = ([0.0f32; LANES], [false; LANES]);
-    for ((&j, x), changed) in js.iter().zip(&mut x).zip(&mut changed) {
+    let lanes = js.iter().zip(&mut x).zip(&mut changed).enumerate();
+    for (l, ((&j, x), changed)) in lanes {
         let j = j as usize;
         let before = solid[j];
-        solid[j] = accumulated(solid[j], r_pos, g_prev[j]);
-        *changed = solid[j] != before;
-        *x = accum_rate * solid[j];
+        let after = accumulated(before, r_pos, g_prev[j]);
+        if l < n {
+            solid[j] = after;
+            *changed = after != before;
+        }
+        *x = accum_rate * after;
     }
     // Past the floor (also +inf: R̄ is finite, the product may not be) M is the floor.
     let needs_exp =
