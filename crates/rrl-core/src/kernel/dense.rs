@@ -12,7 +12,7 @@
 use crate::kernel::blocks::{BLOCK_FEATURES, Blocked, load, store};
 use crate::kernel::learn_scratch::{LearnScratch, finish};
 use crate::rule::eligibility::{self, Trace};
-use crate::rule::hebbian::{normalize, significant, update};
+use crate::rule::hebbian::{normalize, reciprocal, significant, update};
 use crate::rule::projection::{accumulate, uniform};
 
 /// Lanes of one dense block.
@@ -109,6 +109,51 @@ fn learn_blocks<const TRACE: bool>(
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
         };
         store(scratch.colsum_mut(), b, &s);
+    }
+}
+
+/// [`learn_in`] then [`normalize_in`] in one pass, as W' needs them (eq. 25, then eq. 13
+/// at once): each block's reciprocals as soon as its sums are complete, and its rows
+/// multiplied by them while they are in cache. The same operations on every entry as
+/// the two passes, so the same bits; `scratch` ends with the reciprocals, as after them.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn learn_normalize_in(
+    w: &mut Blocked,
+    e: &mut Blocked,
+    trace: Option<Trace<'_>>,
+    clean: bool,
+    m: &[f32],
+    alpha_r: f32,
+    (mask, fan): (&[bool], &[u32]),
+    scratch: &mut LearnScratch,
+) {
+    scratch.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
+    let (inputs, g, kappa): (&[f32], &[f32], f32) =
+        trace.map_or((&[], &[], 0.0), |t| (t.inputs, t.g, t.kappa));
+    for b in 0..w.nb() {
+        let (rate, cut) = (load(scratch.rate(), b), load(scratch.cut(), b));
+        let g = load(g, b);
+        let rows = w.column_mut(b).zip(e.column_mut(b));
+        let skip = scratch.may_skip_cutoff(&cut);
+        let s = match (trace.is_some(), skip) {
+            (false, true) => learn_block::<false, false>(rows, inputs, &g, kappa, &rate, &cut),
+            (false, false) => learn_block::<false, true>(rows, inputs, &g, kappa, &rate, &cut),
+            (true, true) => learn_block::<true, false>(rows, inputs, &g, kappa, &rate, &cut),
+            (true, false) => learn_block::<true, true>(rows, inputs, &g, kappa, &rate, &cut),
+        };
+        let inv = s.map(reciprocal); // eq. 13; 0 in the padding, whose sums are 0
+        store(scratch.colsum_mut(), b, &inv);
+        for w_b in w.column_mut(b) {
+            for (wij, &v) in w_b.iter_mut().zip(&inv) {
+                *wij = normalize(*wij, v); // eq. 13
+            }
+        }
+    }
+    // A row sum of 0, and only that, has the reciprocal 0 (1/s of a finite s is not 0).
+    let inv = &scratch.inverse()[..scratch.n];
+    if inv.iter().fold(false, |z, &v| z | (v == 0.0)) {
+        reset_empty(w, mask, fan, inv);
     }
 }
 

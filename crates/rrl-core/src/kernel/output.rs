@@ -177,10 +177,10 @@ impl Output {
             g,
             kappa: self.kappa,
         });
-        let empty = dense::learn_in(w, e, trace, self.clean, m, alpha_r, scratch);
+        let reset = (&self.mask[..], fan);
+        dense::learn_normalize_in(w, e, trace, self.clean, m, alpha_r, reset, scratch);
         self.clean |= self.pending; // the trace flushed every e'
         self.pending = false;
-        dense::normalize_in(w, &self.mask, fan, scratch, empty);
     }
 
     /// Eq. 15: `e'_jk ← κ'·e'_jk + (1-κ')·G_j·[k = action]·W'_jk` (with the updated W'),
