@@ -8,6 +8,7 @@
 //! With the defaults (K = 4, d_max = 3 m), `n_inputs() = 2 + 5·4 = 22`.
 
 use crate::Error;
+use crate::rule::exp;
 
 /// Number of sonars: left, forward, right, up, rear.
 pub const N_SONARS: usize = 5;
@@ -85,14 +86,30 @@ impl SensorCoding {
         let step = self.d_max / (self.k - 1) as f32;
         let sigma = 0.5 * step;
         let inv = 1.0 / (2.0 * sigma * sigma);
+        // The exponents x = (d - c_k)²/(2σ²) first, then exp(-x) for all units at once.
         for (s, units) in out[2..].chunks_exact_mut(self.k).enumerate() {
             let d = sonar[s].min(self.d_max);
             for (k, u) in units.iter_mut().enumerate() {
                 let e = d - k as f32 * step;
-                *u = libm::expf(-(e * e) * inv);
+                *u = (e * e) * inv;
             }
         }
+        gaussians(&mut out[2..]);
         Ok(())
+    }
+}
+
+/// `x ← libm::expf(-x)` in place: as one vector loop ([`exp::exp_neg`], the same bits)
+/// where every `x` is at most 70 (always so for K ≤ 6: x ≤ 2(K-1)²), else by `libm`.
+fn gaussians(x: &mut [f32]) {
+    if x.iter().fold(true, |ok, &v| ok & (v <= exp::EXACT_UP_TO)) {
+        for v in x.iter_mut() {
+            *v = exp::exp_neg(*v);
+        }
+    } else {
+        for v in x.iter_mut() {
+            *v = libm::expf(-*v);
+        }
     }
 }
 
@@ -113,6 +130,27 @@ mod tests {
         assert_eq!(out[7], 1.0); // forward at 1 m: unit c = 1
         assert!((out[11] - libm::expf(-0.5)).abs() < 1e-7); // right at 1.5 m, c = 1: e^-0.5
         assert_eq!(&out[18..22], &out[14..18]); // rear beyond d_max codes as d_max (= up)
+    }
+
+    /// The vector exponential gives libm's bits for every K, on both sides of the
+    /// range where it applies (K ≤ 6 always, K ≥ 7 when a unit is far from the range).
+    #[test]
+    fn units_are_libm_bit_for_bit_at_every_k() {
+        let mut rng = crate::rng::NoiseRng::seed_from_u64(11);
+        for k in [2, 3, 4, 6, 7, 12, 64] {
+            let c = SensorCoding { k, d_max: 3.0 };
+            let mut out = alloc::vec![0.0f32; c.n_inputs()];
+            for _ in 0..200 {
+                let sonar: [f32; N_SONARS] = core::array::from_fn(|_| 3.5 * rng.unit());
+                c.encode(false, false, &sonar, &mut out).unwrap();
+                let step = c.d_max / (k - 1) as f32;
+                let inv = 1.0 / (2.0 * (0.5 * step) * (0.5 * step));
+                for (i, &u) in out[2..].iter().enumerate() {
+                    let e = sonar[i / k].min(c.d_max) - (i % k) as f32 * step;
+                    assert_eq!(u.to_bits(), libm::expf(-(e * e) * inv).to_bits(), "k {k}");
+                }
+            }
+        }
     }
 
     #[test]

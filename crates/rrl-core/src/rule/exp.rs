@@ -27,6 +27,9 @@ const REDUCE: u32 = 0x3eb1_7218;
 /// Bits of |x| at or below which libm returns 1 + x (2^-14).
 const TINY: u32 = 0x3900_0000;
 
+/// The end of the range over which [`exp_neg`] is `libm::expf(-x)`: `[0, 70]`.
+pub(crate) const EXACT_UP_TO: f32 = 70.0;
+
 /// `libm::expf(-x)` for `x` in `[0, 70]` (module docs); callers keep `x` there.
 #[inline(always)]
 pub(crate) fn exp_neg(x: f32) -> f32 {
