@@ -40,7 +40,15 @@ pub(crate) fn accumulate(
     if let Some(&first) = tail.first() {
         let mut js = [first; LANES];
         js[..tail.len()].copy_from_slice(tail);
-        accumulate_lanes(solid, modulation, g_prev, &js, tail.len(), r_pos, accum_rate);
+        accumulate_lanes(
+            solid,
+            modulation,
+            g_prev,
+            &js,
+            tail.len(),
+            r_pos,
+            accum_rate,
+        );
     }
 }
 
