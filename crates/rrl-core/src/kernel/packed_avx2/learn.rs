@@ -66,21 +66,18 @@ fn learn<const T: usize, const TRACE: bool>(
             false => [_mm256_setzero_ps(); 2],
         };
         let rows = p.block_mut(b);
-        let mut sums = [_mm256_setzero_ps(); 2];
-        for (h, sum) in sums.iter_mut().enumerate() {
-            let v = Half {
-                t,
-                g: g_b[h],
-                rate: rate[h],
-                cut: cut[h],
-                kappa: _mm256_set1_ps(kappa),
-            };
-            *sum = if skip_cut {
-                learn_half::<T, TRACE, false>(rows, h, &v)
-            } else {
-                learn_half::<T, TRACE, true>(rows, h, &v)
-            };
-        }
+        let v = [0, 1].map(|h| Half {
+            t,
+            g: g_b[h],
+            rate: rate[h],
+            cut: cut[h],
+            kappa: _mm256_set1_ps(kappa),
+        });
+        let sums = if skip_cut {
+            learn_rows::<T, TRACE, false>(rows, &v)
+        } else {
+            learn_rows::<T, TRACE, true>(rows, &v)
+        };
         store_block(scratch.colsum_mut(), b, sums);
     }
 }
@@ -94,40 +91,54 @@ struct Half {
     kappa: __m256,
 }
 
-/// Half `h` of one block of [`learn`]: `packed::learn_block`, register by register.
+/// One block of [`learn`]: `packed::learn_block`, register by register, both halves of
+/// a slot in turn (each cache line of W and e is read once, in order), with a column sum
+/// per half.
+#[target_feature(enable = "avx2")]
+fn learn_rows<const T: usize, const TRACE: bool, const CUT: bool>(
+    rows: &mut [Slot],
+    v: &[Half; 2],
+) -> [__m256; 2] {
+    let mut sums = [_mm256_setzero_ps(); 2];
+    for s in rows {
+        for (h, (sum, v)) in sums.iter_mut().zip(v).enumerate() {
+            *sum = learn_half::<T, TRACE, CUT>(s, h, v, *sum);
+        }
+    }
+    sums
+}
+
+/// Half `h` of one slot of [`learn_rows`], its W added to `sum`.
 #[target_feature(enable = "avx2")]
 fn learn_half<const T: usize, const TRACE: bool, const CUT: bool>(
-    rows: &mut [Slot],
+    s: &mut Slot,
     h: usize,
     v: &Half,
+    sum: __m256,
 ) -> __m256 {
     let floor = _mm256_set1_ps(TRACE_FLOOR);
     let zero = _mm256_setzero_ps();
-    let mut sum = zero;
-    for s in rows {
-        let (w, mut e, idx) = load_half(s, h);
-        if TRACE {
-            // eligibility::trace (eq. 14): flush(κ·e + (c_i·G_j)·W_ij)
-            let ci = lookup::<T>(&v.t, idx);
-            let t = _mm256_mul_ps(_mm256_mul_ps(ci, v.g), w);
-            e = flushed(_mm256_add_ps(_mm256_mul_ps(v.kappa, e), t), floor, true);
-            // SAFETY: aligned and in bounds, as in `load_half`.
-            unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
-        }
-        // a_j·significant(e): the cut e is zeroed before the multiply, as the rule does,
-        // so that no product is an f32 subnormal (zeroing the product afterwards gives
-        // the same bits, but the subnormal products cost a microcode assist each: the
-        // frozen regime, where nearly every e is cut, ran at half speed).
-        let step = if CUT {
-            let keep = _mm256_cmp_ps::<_CMP_NLT_UQ>(abs_ps(e), v.cut);
-            _mm256_mul_ps(v.rate, _mm256_and_ps(e, keep))
-        } else {
-            _mm256_mul_ps(v.rate, e)
-        };
-        let w = _mm256_max_ps(_mm256_add_ps(w, step), zero); // hebbian::update (eq. 24)
-        // SAFETY: as above.
-        unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
-        sum = _mm256_add_ps(sum, w);
+    let (w, mut e, idx) = load_half(s, h);
+    if TRACE {
+        // eligibility::trace (eq. 14): flush(κ·e + (c_i·G_j)·W_ij)
+        let ci = lookup::<T>(&v.t, idx);
+        let t = _mm256_mul_ps(_mm256_mul_ps(ci, v.g), w);
+        e = flushed(_mm256_add_ps(_mm256_mul_ps(v.kappa, e), t), floor, true);
+        // SAFETY: aligned and in bounds, as in `load_half`.
+        unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
     }
-    sum
+    // a_j·significant(e): the cut e is zeroed before the multiply, as the rule does,
+    // so that no product is an f32 subnormal (zeroing the product afterwards gives
+    // the same bits, but the subnormal products cost a microcode assist each: the
+    // frozen regime, where nearly every e is cut, ran at half speed).
+    let step = if CUT {
+        let keep = _mm256_cmp_ps::<_CMP_NLT_UQ>(abs_ps(e), v.cut);
+        _mm256_mul_ps(v.rate, _mm256_and_ps(e, keep))
+    } else {
+        _mm256_mul_ps(v.rate, e)
+    };
+    let w = _mm256_max_ps(_mm256_add_ps(w, step), zero); // hebbian::update (eq. 24)
+    // SAFETY: as above.
+    unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
+    _mm256_add_ps(sum, w)
 }
