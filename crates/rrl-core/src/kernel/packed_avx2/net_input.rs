@@ -77,13 +77,10 @@ fn net_input<const T: usize, const TRACE: bool>(
         };
         let rows = p.block_mut(b);
         let kept = &mut kept[first..first + rows.len()];
-        let mut acc = [_mm256_setzero_ps(); 2];
-        for (h, acc) in acc.iter_mut().enumerate() {
-            *acc = match inv_b {
-                Some(i) => net_input_half::<T, TRACE, true>(rows, kept, h, &v, i[h], g_b[h]),
-                None => net_input_half::<T, TRACE, false>(rows, kept, h, &v, v.floor, g_b[h]),
-            };
-        }
+        let acc = match inv_b {
+            Some(i) => net_input_rows::<T, TRACE, true>(rows, kept, &v, i, g_b),
+            None => net_input_rows::<T, TRACE, false>(rows, kept, &v, [v.floor; 2], g_b),
+        };
         store_block(z, b, acc);
     }
 }
@@ -96,40 +93,56 @@ struct Lanes {
     floor: __m256,
 }
 
-/// Half `h` of one block of [`net_input`]: its Z, register by register; W is first
+/// One block of [`net_input`]: its Z, register by register, both halves of a slot in
+/// turn (each cache line of W, e and the indices read once, in order); W is first
 /// multiplied by `inv` when `SCALE`.
 #[target_feature(enable = "avx2")]
-fn net_input_half<const T: usize, const TRACE: bool, const SCALE: bool>(
+fn net_input_rows<const T: usize, const TRACE: bool, const SCALE: bool>(
     rows: &mut [Slot],
     kept: &mut [Row],
+    v: &Lanes,
+    inv: [__m256; 2],
+    g: [__m256; 2],
+) -> [__m256; 2] {
+    let mut acc = [_mm256_setzero_ps(); 2];
+    for (s, kept) in rows.iter_mut().zip(kept.iter_mut()) {
+        for (h, acc) in acc.iter_mut().enumerate() {
+            *acc = net_input_half::<T, TRACE, SCALE>(s, kept, h, v, inv[h], g[h], *acc);
+        }
+    }
+    acc
+}
+
+/// Half `h` of one slot of [`net_input_rows`], its W·x added to `acc`.
+#[target_feature(enable = "avx2")]
+fn net_input_half<const T: usize, const TRACE: bool, const SCALE: bool>(
+    s: &mut Slot,
+    kept: &mut Row,
     h: usize,
     v: &Lanes,
     inv: __m256,
     g: __m256,
+    acc: __m256,
 ) -> __m256 {
-    let mut acc = _mm256_setzero_ps();
-    for (s, kept) in rows.iter_mut().zip(kept.iter_mut()) {
-        let (mut w, mut e, idx) = load_half(s, h);
-        if SCALE {
-            w = flushed(_mm256_mul_ps(w, inv), v.floor, false); // hebbian::normalize
-            // SAFETY: aligned and in bounds, as in `load_half`.
-            unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
-        }
-        // SAFETY: `Row` is 64-byte aligned and holds 16 f32; h < 2.
-        let at = unsafe { kept.0.as_mut_ptr().add(h * LANES) };
-        if TRACE {
-            // eligibility::trace (eq. 14): flush(κ·e + (c_i·G_j)·W_ij), c_i = (1-κ)·I_i
-            // SAFETY: as above.
-            let ci = _mm256_mul_ps(v.c, unsafe { _mm256_load_ps(at) });
-            let t = _mm256_mul_ps(_mm256_mul_ps(ci, g), w);
-            e = flushed(_mm256_add_ps(_mm256_mul_ps(v.kappa, e), t), v.floor, true);
-            // SAFETY: as in `load_half`.
-            unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
-        }
-        let x = lookup::<T>(&v.t, idx);
-        // SAFETY: as above.
-        unsafe { _mm256_store_ps(at, x) };
-        acc = _mm256_add_ps(acc, _mm256_mul_ps(w, x)); // projection::accumulate
+    let (mut w, mut e, idx) = load_half(s, h);
+    if SCALE {
+        w = flushed(_mm256_mul_ps(w, inv), v.floor, false); // hebbian::normalize
+        // SAFETY: aligned and in bounds, as in `load_half`.
+        unsafe { _mm256_store_ps(s.w.as_mut_ptr().add(h * LANES), w) };
     }
-    acc
+    // SAFETY: `Row` is 64-byte aligned and holds 16 f32; h < 2.
+    let at = unsafe { kept.0.as_mut_ptr().add(h * LANES) };
+    if TRACE {
+        // eligibility::trace (eq. 14): flush(κ·e + (c_i·G_j)·W_ij), c_i = (1-κ)·I_i
+        // SAFETY: as above.
+        let ci = _mm256_mul_ps(v.c, unsafe { _mm256_load_ps(at) });
+        let t = _mm256_mul_ps(_mm256_mul_ps(ci, g), w);
+        e = flushed(_mm256_add_ps(_mm256_mul_ps(v.kappa, e), t), v.floor, true);
+        // SAFETY: as in `load_half`.
+        unsafe { _mm256_store_ps(s.e.as_mut_ptr().add(h * LANES), e) };
+    }
+    let x = lookup::<T>(&v.t, idx);
+    // SAFETY: as above.
+    unsafe { _mm256_store_ps(at, x) };
+    _mm256_add_ps(acc, _mm256_mul_ps(w, x)) // projection::accumulate
 }
