@@ -63,10 +63,10 @@ fn add_row(acc: &mut Lanes, w: &Lanes, x: f32) {
 /// With `trace`, the previous step's eq. 14 is applied to e first, in the same pass,
 /// with exactly the arithmetic it would have had in that step (`deferred`). `clean`
 /// says that every e is already 0 or at least 2^-100 in magnitude (as after a trace),
-/// which lets blocks skip the cut-off ([`learn_block`]). The division by s_j is the
-/// caller's: W leaves it to the next step's [`net_input`] unless some column summed to
-/// 0 (the return value); W' applies it at once. Either way [`normalize_in`] does it
-/// when a column summed to 0, and resets those columns to `1/b_j` on the mask.
+/// which lets blocks skip the cut-off ([`learn_block`]). The division by s_j is left
+/// to the next step's [`net_input`] unless some column summed to 0 (the return value):
+/// then [`normalize_in`] does it at once and resets those columns to `1/b_j` on the
+/// mask. (W' divides at once, in [`learn_normalize_in`].)
 #[inline(always)]
 pub(crate) fn learn_in(
     w: &mut Blocked,
@@ -79,15 +79,45 @@ pub(crate) fn learn_in(
 ) -> bool {
     scratch.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
     match trace {
-        None => learn_blocks::<false>(w, e, None, scratch),
-        t => learn_blocks::<true>(w, e, t, scratch),
+        None => learn_blocks::<false, false>(w, e, None, scratch),
+        t => learn_blocks::<true, false>(w, e, t, scratch),
     }
     finish(scratch)
 }
 
-/// [`learn_in`]'s pass over the blocks, with or without the pending eq. 14.
+/// [`learn_in`] then [`normalize_in`] in one pass, as W' needs them (eq. 25, then eq. 13
+/// at once): each block's reciprocals as soon as its sums are complete, and its rows
+/// multiplied by them while they are in cache. The same operations on every entry as
+/// the two passes, so the same bits; `scratch` ends with the reciprocals, as after them.
 #[inline(always)]
-fn learn_blocks<const TRACE: bool>(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn learn_normalize_in(
+    w: &mut Blocked,
+    e: &mut Blocked,
+    trace: Option<Trace<'_>>,
+    clean: bool,
+    m: &[f32],
+    alpha_r: f32,
+    (mask, fan): (&[bool], &[u32]),
+    scratch: &mut LearnScratch,
+) {
+    scratch.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
+    match trace {
+        None => learn_blocks::<false, true>(w, e, None, scratch),
+        t => learn_blocks::<true, true>(w, e, t, scratch),
+    }
+    // A row sum of 0, and only that, has the reciprocal 0 (1/s of a finite s is not 0).
+    let inv = &scratch.inverse()[..scratch.n];
+    if inv.iter().fold(false, |z, &v| z | (v == 0.0)) {
+        reset_empty(w, mask, fan, inv);
+    }
+}
+
+/// The pass of [`learn_in`] (`NORMALIZE` false: the column sums are left in `scratch`)
+/// or of [`learn_normalize_in`] (true: each block's reciprocals, and the block divided
+/// by them), with or without the pending eq. 14.
+#[inline(always)]
+fn learn_blocks<const TRACE: bool, const NORMALIZE: bool>(
     w: &mut Blocked,
     e: &mut Blocked,
     trace: Option<Trace<'_>>,
@@ -108,52 +138,23 @@ fn learn_blocks<const TRACE: bool>(
         } else {
             learn_block::<TRACE, true>(rows, inputs, &g, kappa, &rate, &cut)
         };
-        store(scratch.colsum_mut(), b, &s);
+        if NORMALIZE {
+            let inv = s.map(reciprocal); // eq. 13; 0 in the padding, whose sums are 0
+            store(scratch.colsum_mut(), b, &inv);
+            normalize_block(w, b, &inv);
+        } else {
+            store(scratch.colsum_mut(), b, &s);
+        }
     }
 }
 
-/// [`learn_in`] then [`normalize_in`] in one pass, as W' needs them (eq. 25, then eq. 13
-/// at once): each block's reciprocals as soon as its sums are complete, and its rows
-/// multiplied by them while they are in cache. The same operations on every entry as
-/// the two passes, so the same bits; `scratch` ends with the reciprocals, as after them.
+/// Eq. 12 (eq. 13) on block `b` of every row: `W ← flush(W·(1/s_j))`.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn learn_normalize_in(
-    w: &mut Blocked,
-    e: &mut Blocked,
-    trace: Option<Trace<'_>>,
-    clean: bool,
-    m: &[f32],
-    alpha_r: f32,
-    (mask, fan): (&[bool], &[u32]),
-    scratch: &mut LearnScratch,
-) {
-    scratch.prepare(m, alpha_r, clean || trace.is_some()); // the trace leaves e clean
-    let (inputs, g, kappa): (&[f32], &[f32], f32) =
-        trace.map_or((&[], &[], 0.0), |t| (t.inputs, t.g, t.kappa));
-    for b in 0..w.nb() {
-        let (rate, cut) = (load(scratch.rate(), b), load(scratch.cut(), b));
-        let g = load(g, b);
-        let rows = w.column_mut(b).zip(e.column_mut(b));
-        let skip = scratch.may_skip_cutoff(&cut);
-        let s = match (trace.is_some(), skip) {
-            (false, true) => learn_block::<false, false>(rows, inputs, &g, kappa, &rate, &cut),
-            (false, false) => learn_block::<false, true>(rows, inputs, &g, kappa, &rate, &cut),
-            (true, true) => learn_block::<true, false>(rows, inputs, &g, kappa, &rate, &cut),
-            (true, false) => learn_block::<true, true>(rows, inputs, &g, kappa, &rate, &cut),
-        };
-        let inv = s.map(reciprocal); // eq. 13; 0 in the padding, whose sums are 0
-        store(scratch.colsum_mut(), b, &inv);
-        for w_b in w.column_mut(b) {
-            for (wij, &v) in w_b.iter_mut().zip(&inv) {
-                *wij = normalize(*wij, v); // eq. 13
-            }
+fn normalize_block(w: &mut Blocked, b: usize, inv: &Lanes) {
+    for w_b in w.column_mut(b) {
+        for (wij, &v) in w_b.iter_mut().zip(inv) {
+            *wij = normalize(*wij, v); // eq. 12
         }
-    }
-    // A row sum of 0, and only that, has the reciprocal 0 (1/s of a finite s is not 0).
-    let inv = &scratch.inverse()[..scratch.n];
-    if inv.iter().fold(false, |z, &v| z | (v == 0.0)) {
-        reset_empty(w, mask, fan, inv);
     }
 }
 
@@ -248,12 +249,7 @@ pub(crate) fn normalize_in(
     empty: bool,
 ) {
     for b in 0..w.nb() {
-        let inv_b = load(scratch.inverse(), b);
-        for w_b in w.column_mut(b) {
-            for (wij, &v) in w_b.iter_mut().zip(&inv_b) {
-                *wij = normalize(*wij, v); // eq. 12
-            }
-        }
+        normalize_block(w, b, &load(scratch.inverse(), b));
     }
     if empty {
         reset_empty(w, mask, fan, &scratch.inverse()[..scratch.n]);
@@ -274,63 +270,4 @@ fn reset_empty(w: &mut Blocked, mask: &[bool], fan: &[u32], inv: &[f32]) {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::rng::NoiseRng;
-    use crate::rule::eligibility::{TRACE_FLOOR, flush};
-    use alloc::vec;
-    use alloc::vec::Vec;
-
-    /// Eq. 24's pass with the cut-off skipped where it may be (clean e) gives the same
-    /// bits as with it applied everywhere, for rates large, small and 0, including
-    /// subnormal products, and weights and traces at and around the 2^-100 floor.
-    #[test]
-    fn skipping_the_cut_off_on_clean_traces_changes_no_bit() {
-        let (rows, cols) = (7, 150);
-        let mut rng = NoiseRng::seed_from_u64(5);
-        let pick = |rng: &mut NoiseRng, tiny: f32| match rng.index(4) {
-            0 => 0.0,
-            1 => tiny * (1.0 + rng.unit()),
-            _ => rng.symmetric(1.0),
-        };
-        for round in 0..50 {
-            let e_dense: Vec<f32> = (0..rows * cols)
-                .map(|_| flush(pick(&mut rng, TRACE_FLOOR)))
-                .collect();
-            let w_dense: Vec<f32> = (0..rows * cols)
-                .map(|_| flush(pick(&mut rng, TRACE_FLOOR).abs()))
-                .collect();
-            // A third of the rounds with every M_j large (the skip applies), the others
-            // with some columns all but frozen (it must not, in their blocks).
-            let m: Vec<f32> = (0..cols)
-                .map(|_| match (round % 3, rng.index(4)) {
-                    (1, 0) => 1e-30,
-                    (1, 1) => 1e-9,
-                    // a_j = 0.03·1e-7 ≈ 2^-28.3: cut-offs just above 2^-100, where
-                    // neither shortcut may skip the cut-off
-                    (2, 0 | 1) => 1e-7,
-                    _ => 0.5 + 0.5 * rng.unit(),
-                })
-                .collect();
-            let alpha_r = [0.0, 1e-12, 0.03, -0.5][round % 4];
-            let mut out = Vec::new();
-            for clean in [false, true] {
-                let (mut w, mut e) = (
-                    Blocked::from_rows(&w_dense, rows, cols, "w").unwrap(),
-                    Blocked::from_rows(&e_dense, rows, cols, "e").unwrap(),
-                );
-                let mut scratch = LearnScratch::new(cols).unwrap();
-                let empty = learn_in(&mut w, &mut e, None, clean, &m, alpha_r, &mut scratch);
-                let mut w_back = vec![0.0; rows * cols];
-                w.to_rows(&mut w_back);
-                let bits: Vec<u32> = w_back
-                    .iter()
-                    .chain(scratch.inverse())
-                    .map(|x| x.to_bits())
-                    .collect();
-                out.push((empty, bits));
-            }
-            assert_eq!(out[0], out[1], "round {round}");
-        }
-    }
-}
+mod tests;
