@@ -125,7 +125,8 @@ fn plasticity_lanes(x: &[f32; LANES]) -> [f32; LANES] {
 pub const MIN_PLASTICITY: f32 = 7.888_609e-31;
 
 /// Beyond this exponent eq. 23 is below [`MIN_PLASTICITY`]: `exp(-70) < 4·10^-31 < 2^-100`.
-const FLOORED_BEYOND: f32 = 70.0;
+/// It is also where [`exp::exp_neg`] stops being libm's, which the lanes rely on.
+const FLOORED_BEYOND: f32 = exp::EXACT_UP_TO;
 
 /// Eq. 23 for one unit, floored at [`MIN_PLASTICITY`].
 ///
