@@ -1,7 +1,7 @@
 /* The core's effective clock, for turning the cycle counts of BENCHMARKS.md into time
- * on a machine whose VM hides the cycle counter: a chain of dependent 64-bit adds runs
- * at one add per cycle on every x86-64 core this project has seen, so adds per second
- * is cycles per second. Build and run: gcc -O1 -o /tmp/clock benches/clock.c && /tmp/clock */
+ * on a machine whose VM hides the cycle counter: an integer add has one cycle of
+ * latency on current x86-64 cores, so a chain of dependent adds runs at one add per
+ * cycle and adds per second is cycles per second. Build and run: gcc -O1 -o /tmp/clock benches/clock.c && /tmp/clock */
 #include <stdio.h>
 #include <time.h>
 
