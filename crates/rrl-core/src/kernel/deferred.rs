@@ -75,11 +75,17 @@ impl Deferred {
         self.trace = false;
     }
 
-    /// The pending trace, over the previous step's G (`g`).
-    pub(crate) fn pending_trace<'a>(&'a self, g: &'a [f32], kappa: f32) -> Option<Trace<'a>> {
+    /// The pending trace, over the previous step's G (`g`, non-zero only at `nonzero`).
+    pub(crate) fn pending_trace<'a>(
+        &'a self,
+        g: &'a [f32],
+        nonzero: &'a [u32],
+        kappa: f32,
+    ) -> Option<Trace<'a>> {
         self.trace.then_some(Trace {
             inputs: &self.inputs,
             g,
+            nonzero,
             kappa,
         })
     }
@@ -88,11 +94,13 @@ impl Deferred {
     pub(crate) fn for_learning<'a>(
         &'a mut self,
         g: &'a [f32],
+        nonzero: &'a [u32],
         kappa: f32,
     ) -> (Option<Trace<'a>>, &'a mut LearnScratch) {
         let trace = self.trace.then_some(Trace {
             inputs: &self.inputs,
             g,
+            nonzero,
             kappa,
         });
         (trace, &mut self.learn)

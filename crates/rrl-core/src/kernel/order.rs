@@ -15,7 +15,9 @@
 //! [`FeatureOrder::feature`]`(p)`, and every per-feature array the packed passes read or
 //! write (Z, G, the rates, the cut-offs, the column sums and their inverses) is in
 //! position order. [`FeatureOrder::gather`] and [`FeatureOrder::scatter`] move values
-//! between the two orders at the edges of the passes.
+//! between the two orders at the edges of the passes; where an array changed at a few
+//! features only (M, eq. 21-23) or is zero but at a few (G, eq. 3), only those move
+//! ([`FeatureOrder::gather_at`], [`FeatureOrder::gather_sparse`]).
 
 use alloc::vec::Vec;
 
@@ -73,19 +75,42 @@ impl FeatureOrder {
         }
     }
 
-    /// [`FeatureOrder::gather`] of two arrays in one pass (one index read for both).
+    /// [`FeatureOrder::gather`] of an array that has changed since the last gather into
+    /// `by_position` only at the features `changed`: only those are moved.
     #[inline(always)]
-    pub(crate) fn gather_pair(&self, by_feature: [&[f32]; 2], by_position: [&mut [f32]; 2]) {
-        let [a, b] = by_feature;
-        debug_assert!(a.len().min(b.len()) >= self.len());
-        let Some(last) = a.len().min(b.len()).checked_sub(1) else {
-            return;
-        };
-        let [da, db] = by_position;
-        for ((da, db), &j) in da.iter_mut().zip(db.iter_mut()).zip(&self.by_position) {
-            let j = within(j, last);
-            (*da, *db) = (a[j], b[j]);
+    pub(crate) fn gather_at(&self, by_feature: &[f32], changed: &[u32], by_position: &mut [f32]) {
+        for &j in changed {
+            let j = j as usize;
+            let p = self.by_feature.get(j).map(|&p| p as usize);
+            if let (Some(&v), Some(dst)) =
+                (by_feature.get(j), p.and_then(|p| by_position.get_mut(p)))
+            {
+                *dst = v;
+            }
         }
+    }
+
+    /// [`FeatureOrder::gather`] of an array that is +0.0 outside the features `nonzero`
+    /// (a superset of its non-zero entries will do): `by_position` is zeroed, padding
+    /// included, and only those are moved.
+    #[inline(always)]
+    pub(crate) fn gather_sparse(
+        &self,
+        by_feature: &[f32],
+        nonzero: &[u32],
+        by_position: &mut [f32],
+    ) {
+        by_position.fill(0.0);
+        self.gather_at(by_feature, nonzero, by_position);
+    }
+
+    /// Whether `by_position` holds [`FeatureOrder::gather`] of `by_feature`, bit for bit
+    /// (the debug builds' check of the two above; allocates nothing).
+    pub(crate) fn holds(&self, by_feature: &[f32], by_position: &[f32]) -> bool {
+        let same = |(p, &v): (usize, &f32)| {
+            by_feature.get(self.feature(p)).map(|x| x.to_bits()) == Some(v.to_bits())
+        };
+        by_position.len() >= self.len() && by_position[..self.len()].iter().enumerate().all(same)
     }
 
     /// `by_feature[feature(p)] = by_position[p]` for every real position (`by_position`
@@ -136,14 +161,30 @@ mod tests {
         let mut by_position = [9.0; 6]; // one padding position, kept
         order.gather(&by_feature, &mut by_position);
         assert_eq!(by_position, [13.0, 11.0, 10.0, 12.0, 14.0, 9.0]);
-        let twice = by_feature.map(|v| 2.0 * v);
-        let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
-        order.gather_pair([&by_feature, &twice], [&mut a, &mut b]);
-        let want = [13.0, 11.0, 10.0, 12.0, 14.0];
-        assert_eq!((a, b), (want, want.map(|v| 2.0 * v)));
         let mut back = [0.0; 5];
         order.scatter(&by_position, &mut back);
         assert_eq!(back, by_feature);
+    }
+
+    /// The partial moves give the full gather's bits where their contract holds, and
+    /// `holds` tells when they do not.
+    #[test]
+    fn partial_gathers_match_the_full_one() {
+        let order = FeatureOrder::by_fan(&[2, 5, 2, 7, 0]).unwrap();
+        let mut m = [1.0, 0.5, 0.25, 0.125, 1.0];
+        let mut at = [0.0; 5];
+        order.gather(&m, &mut at);
+        (m[2], m[4]) = (0.75, 0.0625);
+        assert!(!order.holds(&m, &at));
+        order.gather_at(&m, &[2, 4], &mut at);
+        assert!(order.holds(&m, &at));
+        let g = [0.0, 0.9, 0.0, 0.3, 0.0];
+        let mut at_g = [7.0; 6]; // one padding position, zeroed
+        order.gather_sparse(&g, &[1, 3], &mut at_g);
+        assert_eq!(at_g, [0.3, 0.9, 0.0, 0.0, 0.0, 0.0]);
+        assert!(order.holds(&g, &at_g));
+        order.gather_sparse(&g, &[3], &mut at_g); // not a superset of G's non-zeros
+        assert!(!order.holds(&g, &at_g));
     }
 
     /// At the paper's size and density the sorted layout takes about a third fewer

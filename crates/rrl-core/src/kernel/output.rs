@@ -161,11 +161,13 @@ impl Output {
     /// Eq. 25 then eq. 13: `W'_jk ← max(0, W'_jk + α'·R'·e'_jk·M_j)`, then each row of
     /// W' (column here) divided by its sum; a row summing to 0 is reset to `1/b'_j` on
     /// its mask. The same arithmetic as eq. 24 and eq. 12 on W (`dense`). The pass first
-    /// applies the last step's pending eq. 15, over that step's G (`g`, the state's).
+    /// applies the last step's pending eq. 15, over that step's G (`g`, the state's,
+    /// non-zero only at `nonzero`).
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
         g: &[f32],
+        nonzero: &[u32],
         m: &[f32],
         alpha_r: f32,
         fan: &[u32],
@@ -175,6 +177,7 @@ impl Output {
         let trace = self.pending.then_some(Trace {
             inputs: &self.chosen,
             g,
+            nonzero,
             kappa: self.kappa,
         });
         let reset = (&self.mask[..], fan);

@@ -227,6 +227,15 @@ mod tests {
             if t % 97 == 96 {
                 net.reset_traces();
             }
+            // A state set mid-run, with R̄ raised (M lowered) at every fifth feature:
+            // the packed layout's copy of M in its order is rebuilt from it.
+            if t == 150 {
+                let mut s = net.state().clone();
+                for r in s.solid.iter_mut().step_by(5) {
+                    *r += 3.0;
+                }
+                net.set_state(s).unwrap();
+            }
         }
         (actions, bits(net.state()))
     }

@@ -42,12 +42,13 @@ impl Weights {
         })
     }
 
-    /// Writes W, e (with what the last step deferred; eq. 14 over the state's `g`
-    /// with `kappa`), W' and e' (with the pending eq. 15 over the same `g`) into the
-    /// dense arrays of `s`, which have their MODEL.md §1.1 sizes.
-    pub(crate) fn write_dense(&self, s: &mut NetworkState, kappa: f32) {
+    /// Writes W, e (with what the last step deferred; eq. 14 over the state's `g`,
+    /// non-zero only at `nonzero`, with `kappa`), W' and e' (with the pending eq. 15
+    /// over the same `g`) into the dense arrays of `s`, which have their MODEL.md §1.1
+    /// sizes.
+    pub(crate) fn write_dense(&self, s: &mut NetworkState, nonzero: &[u32], kappa: f32) {
         let d = &self.deferred;
-        let (inv, trace) = (d.pending_scale(), d.pending_trace(&s.g, kappa));
+        let (inv, trace) = (d.pending_scale(), d.pending_trace(&s.g, nonzero, kappa));
         self.synapses
             .write_dense(inv, trace, &mut s.w_in, &mut s.elig_in);
         self.output.to_dense(&s.g, &mut s.w_out, &mut s.elig_out);

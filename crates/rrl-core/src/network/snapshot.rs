@@ -42,7 +42,8 @@ impl Network {
             }
             v.resize(n, 0.0);
         }
-        self.weights.write_dense(s, self.kappa);
+        let nonzero = &self.scratch.active_prev[..self.scratch.n_active_prev];
+        self.weights.write_dense(s, nonzero, self.kappa);
         Ok(())
     }
 

@@ -2,6 +2,7 @@
 //! the glue that runs it under the widest instruction set the CPU has.
 
 use crate::kernel::simd::Body;
+use crate::kernel::synapses::Plasticity;
 use crate::rule::{activation, lwta, predictor, solidification};
 use crate::{Error, MAX_INTERNAL, MAX_PREDICTION};
 
@@ -36,7 +37,10 @@ impl Network {
         // where the pass can (`looked`). That changes nothing a reader of the state can
         // see, so it may precede a refused step.
         let inv = weights.deferred.pending_scale();
-        let trace = weights.deferred.pending_trace(&state.g, self.kappa);
+        let g_nonzero = &buf.active_prev[..buf.n_active_prev];
+        let trace = weights
+            .deferred
+            .pending_trace(&state.g, g_nonzero, self.kappa);
         let k = self.kernel;
         let traced = weights
             .synapses
@@ -123,7 +127,7 @@ impl Network {
                 Mode::Demonstrate { .. } => 0.0,
                 _ => r,
             };
-            solidification::accumulate(
+            let touched = solidification::accumulate(
                 &mut state.solid,
                 &mut buf.modulation,
                 &state.g,
@@ -149,9 +153,11 @@ impl Network {
             // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
             // to the next step's eq. 1, unless a column summed to 0.
             let m = &buf.modulation;
+            let changed = if touched { act_prev } else { &[] };
+            let plasticity = Plasticity { m, changed };
             let (d, syn) = (&mut weights.deferred, &mut weights.synapses);
-            let (trace, learn_in) = d.for_learning(&state.g, self.kappa);
-            let empty_column = syn.learn(k, trace, m, c.alpha * r_ctrl, learn_in);
+            let (trace, learn_in) = d.for_learning(&state.g, act_prev, self.kappa);
+            let empty_column = syn.learn(k, trace, plasticity, c.alpha * r_ctrl, learn_in);
             if empty_column {
                 syn.normalize(&state.mask_in, &buf.fan_in, &d.learn);
             }
@@ -160,7 +166,8 @@ impl Network {
             // previous step's pending eq. 15 (`output`).
             let alpha_r = c.alpha_out * r_ctrl;
             let (g, fan) = (&state.g, &buf.fan_out);
-            weights.output.learn(g, m, alpha_r, fan, &mut buf.learn_out);
+            let out = &mut weights.output;
+            out.learn(g, act_prev, m, alpha_r, fan, &mut buf.learn_out);
         }
 
         // 8. Votes (eq. 4-5) with the updated W'; the lowest k wins a tie.

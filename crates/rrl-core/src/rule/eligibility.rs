@@ -30,6 +30,9 @@ pub(crate) fn flush_weight(x: f32) -> f32 {
 pub(crate) struct Trace<'a> {
     pub(crate) inputs: &'a [f32],
     pub(crate) g: &'a [f32],
+    /// The features where G may be non-zero, ascending; G is +0.0 at every other one
+    /// (a step's G never holds -0.0, eq. 3), so the packed layout moves only these.
+    pub(crate) nonzero: &'a [u32],
     pub(crate) kappa: f32,
 }
 

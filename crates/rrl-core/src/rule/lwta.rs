@@ -125,10 +125,12 @@ pub(crate) fn wins(f: f32, local_max: f32) -> bool {
 }
 
 /// Eq. 3 for a unit that did not win: `γ·max{F_m : winner m, 0 < |m-j| ≤ N'}` when a
-/// winner is that close (`winners_max` > 0), else 0.
+/// winner is that close (`winners_max` > 0), else 0. Never -0.0 (γ = -0.0 gives +0.0),
+/// so G is +0.0 wherever it is not active (`active`), as the packed layout's moves of
+/// G assume (`kernel::order`).
 #[inline(always)]
 pub(crate) fn enhanced(winners_max: f32, gamma: f32) -> f32 {
-    if winners_max > 0.0 {
+    if winners_max > 0.0 && gamma > 0.0 {
         gamma * winners_max
     } else {
         0.0
@@ -226,6 +228,18 @@ static SET_BITS: [[u8; 8]; 256] = {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// G is +0.0 wherever it is not active, even with γ = -0.0 (the packed layout
+    /// moves only the active entries of G).
+    #[test]
+    fn a_silent_unit_is_positive_zero() {
+        for gamma in [0.0, -0.0, 0.35] {
+            for winners_max in [0.0, 0.6] {
+                let g = enhanced(winners_max, gamma);
+                assert!(g > 0.0 || g.to_bits() == 0, "{gamma} {winners_max}: {g}");
+            }
+        }
+    }
 
     fn naive_max(x: &[f32], r: usize, j: usize) -> f32 {
         let lo = j.saturating_sub(r);

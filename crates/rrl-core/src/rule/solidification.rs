@@ -18,6 +18,7 @@ pub(crate) fn accumulated(solid: f32, r_pos: f32, g: f32) -> f32 {
 /// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing). The
 /// active features go eight at a time ([`accumulate_lanes`]), so that eq. 23's
 /// exponential runs as one vector ([`exp::exp_neg`]) instead of eight calls.
+/// Returns whether any entry may have changed (all of them at features of `act_prev`).
 #[inline(always)]
 pub(crate) fn accumulate(
     solid: &mut [f32],
@@ -26,10 +27,10 @@ pub(crate) fn accumulate(
     act_prev: &[u32],
     r_internal: f32,
     accum_rate: f32,
-) {
+) -> bool {
     let r_pos = r_internal.max(0.0); // eq. 22
     if r_pos == 0.0 {
-        return; // R̄ += 0·g changes nothing
+        return false; // R̄ += 0·g changes nothing
     }
     let (lanes, tail) = act_prev.as_chunks::<LANES>();
     for js in lanes {
@@ -50,6 +51,7 @@ pub(crate) fn accumulate(
             accum_rate,
         );
     }
+    true
 }
 
 /// Active features taken together by [`accumulate`].
@@ -151,9 +153,9 @@ mod tests {
     fn only_positive_internal_reinforcement_solidifies() {
         let mut s = [0.0, 1.0];
         let mut m = [1.0, plasticity(1.0, 0.05)];
-        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05);
+        assert!(!accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05));
         assert_eq!(s, [0.0, 1.0]);
-        accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05);
+        assert!(accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05));
         assert_eq!(s, [0.2, 1.0]);
         assert_eq!(m[0], libm::expf(-0.05 * 0.2));
         assert_eq!(m[1], libm::expf(-0.05));

@@ -95,9 +95,11 @@ fn the_one_pass_of_w_prime_is_the_two_passes() {
         let chosen: Vec<f32> = (0..rows)
             .map(|k| f32::from(u8::from(k == round % rows)))
             .collect();
+        let all: Vec<u32> = (0..cols as u32).collect(); // a superset of G's non-zeros
         let trace = (round % 2 == 0).then_some(Trace {
             inputs: &chosen,
             g: &g,
+            nonzero: &all,
             kappa: 0.6,
         });
         let alpha_r = [0.3, -0.8, 1e-12][round % 3];

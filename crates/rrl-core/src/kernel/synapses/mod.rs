@@ -87,12 +87,23 @@ fn fast_learn(
 }
 
 /// Z, G and M in the packed layout's order (`order`), between the passes and the
-/// step's arrays by feature.
+/// step's arrays by feature. M is kept across steps (`m_current`, from the first
+/// [`Synapses::learn`] on): it changes only at the previous step's active features
+/// (eq. 21-23), so only those are moved; G is moved from its non-zero entries alone.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ByPosition {
     z: Vec<f32>,
     g: Vec<f32>,
     m: Vec<f32>,
+    m_current: bool,
+}
+
+/// M by feature (eq. 23) for eq. 24's pass, and the features at which it may have
+/// changed since the previous pass (the packed layout moves only those into its copy).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Plasticity<'a> {
+    pub(crate) m: &'a [f32],
+    pub(crate) changed: &'a [u32],
 }
 
 /// W and e, in one of the two layouts.
@@ -155,6 +166,7 @@ impl Synapses {
             z: zeros(whole)?,
             g: zeros(whole)?,
             m: zeros(n)?,
+            m_current: false,
         };
         let looked = Looked::new(p.n_rows(), p.n_in())?;
         let traced = false;
@@ -210,7 +222,8 @@ impl Synapses {
             } => (p, by_position, looked, traced),
         };
         let pending = trace.filter(|t| looked.holds(t.inputs)).map(|t| {
-            p.order().gather(t.g, &mut at.g);
+            p.order().gather_sparse(t.g, t.nonzero, &mut at.g);
+            debug_assert!(p.order().holds(t.g, &at.g), "G non-zero off its list");
             PendingTrace {
                 g: &at.g,
                 kappa: t.kappa,
@@ -227,20 +240,20 @@ impl Synapses {
     }
 
     /// Eq. 24 and the column sums, after the previous step's eq. 14 when `trace` is
-    /// given, as `dense::learn_in`; returns whether a column summed to 0. `m` and the
+    /// given, as `dense::learn_in`; returns whether a column summed to 0. M and the
     /// trace's G are by feature; `scratch` ends in the layout's order (`order`).
     #[inline(always)]
     pub(crate) fn learn(
         &mut self,
         k: Kernel,
         trace: Option<Trace<'_>>,
-        m: &[f32],
+        m: Plasticity<'_>,
         alpha_r: f32,
         scratch: &mut LearnScratch,
     ) -> bool {
         let (p, c, at, traced) = match self {
             Synapses::Dense { w, e } => {
-                return dense::learn_in(w, e, trace, false, m, alpha_r, scratch);
+                return dense::learn_in(w, e, trace, false, m.m, alpha_r, scratch);
             }
             Synapses::Packed {
                 p,
@@ -250,15 +263,21 @@ impl Synapses {
                 ..
             } => (p, c, by_position, core::mem::take(traced)),
         };
+        if at.m_current {
+            p.order().gather_at(m.m, m.changed, &mut at.m);
+        } else {
+            p.order().gather(m.m, &mut at.m);
+            at.m_current = true;
+        }
+        debug_assert!(p.order().holds(m.m, &at.m), "M changed off its list");
         let (mut g, mut kappa): (&[f32], f32) = (&[], 0.0);
         if let Some(t) = trace {
             for (ci, &x) in c.iter_mut().zip(t.inputs) {
                 *ci = eligibility::input_factor(t.kappa, x);
             }
-            p.order().gather_pair([m, t.g], [&mut at.m, &mut at.g]);
+            p.order().gather_sparse(t.g, t.nonzero, &mut at.g);
+            debug_assert!(p.order().holds(t.g, &at.g), "G non-zero off its list");
             (g, kappa) = (&at.g, t.kappa);
-        } else {
-            p.order().gather(m, &mut at.m);
         }
         // The trace, here or in this step's eq. 1 pass, leaves e clean.
         scratch.prepare(&at.m, alpha_r, trace.is_some() || traced);

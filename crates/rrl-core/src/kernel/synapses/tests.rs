@@ -23,17 +23,24 @@ fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> (Vec<u32>, usize
         .collect();
     let mut syn = Synapses::new_in(layout, &w, &e, &mask, n_in).unwrap();
     let mut scratch = LearnScratch::new(n_feat).unwrap();
-    let m: Vec<f32> = (0..n_feat)
-        .map(|_| [1.0, 0.3, 1e-30][rng.index(3)])
-        .collect();
+    let rates = [1.0, 0.3, 1e-30];
+    let mut m: Vec<f32> = (0..n_feat).map(|_| rates[rng.index(3)]).collect();
     let g: Vec<f32> = (0..n_feat)
         .map(|_| rng.unit() * f32::from(u8::from(rng.bernoulli(0.5))))
         .collect();
+    let nonzero: Vec<u32> = (0..n_feat as u32)
+        .filter(|&j| g[j as usize] != 0.0)
+        .collect();
     let (mut out, mut pending, mut in_eq1) = (Vec::new(), false, 0);
     let mut prev: Option<Vec<f32>> = None; // the inputs of a pending eq. 14
-    fn over<'a>(inputs: &'a [f32], g: &'a [f32]) -> Trace<'a> {
+    fn over<'a>(inputs: &'a [f32], g: &'a [f32], nonzero: &'a [u32]) -> Trace<'a> {
         let kappa = 0.37;
-        Trace { inputs, g, kappa }
+        Trace {
+            inputs,
+            g,
+            nonzero,
+            kappa,
+        }
     }
     for round in 0..6 {
         let x: Vec<f32> = (0..n_in).map(|_| rng.symmetric(2.0)).collect();
@@ -41,13 +48,26 @@ fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> (Vec<u32>, usize
         let inv = pending.then(|| scratch.inverse().to_vec());
         // As the step does: a pending eq. 14 in eq. 1's pass where the layout and
         // kernel can (`looked`), else in eq. 24's.
-        let trace = prev.as_deref().map(|x| over(x, &g));
+        let trace = prev.as_deref().map(|x| over(x, &g, &nonzero));
         let traced = syn.net_input(k, inv.as_deref(), trace, &x, &mut z);
         in_eq1 += usize::from(traced);
         let trace = if traced { None } else { trace };
         let alpha_r = [0.05, -40.0, 1e-12][round % 3];
         // As the step does: eq. 12's scale is left pending unless a column emptied.
-        pending = !syn.learn(k, trace, &m, alpha_r, &mut scratch);
+        // As the step does: M changed since the last pass only at the listed features
+        // (none in the first round), which the packed layout moves alone.
+        let changed: Vec<u32> = match round {
+            0 => Vec::new(),
+            _ => (0..3).map(|_| rng.index(n_feat) as u32).collect(),
+        };
+        for &j in &changed {
+            m[j as usize] = rates[rng.index(3)];
+        }
+        let plasticity = Plasticity {
+            m: &m,
+            changed: &changed,
+        };
+        pending = !syn.learn(k, trace, plasticity, alpha_r, &mut scratch);
         if !pending {
             syn.normalize(&mask, &fan, &scratch);
             out.push(u32::MAX); // marks a reset
@@ -57,7 +77,8 @@ fn passes(layout: Layout, k: Kernel, n_in: usize, seed: u64) -> (Vec<u32>, usize
         let (mut wd, mut ed) = (vec![9.0; mask.len()], vec![9.0; mask.len()]);
         // The write-back with this step's work pending.
         let inv = pending.then(|| scratch.inverse());
-        syn.write_dense(inv, prev.as_deref().map(|x| over(x, &g)), &mut wd, &mut ed);
+        let trace = prev.as_deref().map(|x| over(x, &g, &nonzero));
+        syn.write_dense(inv, trace, &mut wd, &mut ed);
         out.extend(
             z.iter()
                 .chain(&wd)
