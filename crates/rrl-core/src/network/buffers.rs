@@ -50,6 +50,8 @@ pub(super) struct Scratch {
     pub(super) window: WindowScratch,
     /// M_j = exp(-accum_rate·R̄_j) (eq. 23), kept in step with `solid`.
     pub(super) modulation: Vec<f32>,
+    /// The features whose M took a new value in this step (eq. 21-23).
+    pub(super) m_moved: Vec<u32>,
     /// W̄ after this step's B.5, before it is committed.
     pub(super) pred_w_new: Vec<f32>,
     /// Indices of this step's non-zero G, ascending (`n_active` of them).
@@ -80,6 +82,7 @@ impl Scratch {
             learn_out: LearnScratch::new(n)?,
             window: WindowScratch::new(n, r_max)?,
             modulation: filled(1.0, n, FEATURES)?,
+            m_moved: filled(0, n, FEATURES)?,
             pred_w_new: filled(0.0, n, FEATURES)?,
             active: filled(0, n, FEATURES)?,
             n_active: 0,

@@ -127,13 +127,14 @@ impl Network {
                 Mode::Demonstrate { .. } => 0.0,
                 _ => r,
             };
-            let touched = solidification::accumulate(
+            let n_moved = solidification::accumulate(
                 &mut state.solid,
                 &mut buf.modulation,
                 &state.g,
                 act_prev,
                 r_solid,
                 c.accum_rate,
+                &mut buf.m_moved,
             );
             // The controller's learning signal: R', plus the share β of a punishment that
             // the predictor does not cancel (`direct_punishment`; exactly R' when β = 0).
@@ -153,7 +154,7 @@ impl Network {
             // step's pending eq. 14 (`deferred`); this step's multiply by 1/s_j is left
             // to the next step's eq. 1, unless a column summed to 0.
             let m = &buf.modulation;
-            let changed = if touched { act_prev } else { &[] };
+            let changed = &buf.m_moved[..n_moved];
             let plasticity = Plasticity { m, changed };
             let (d, syn) = (&mut weights.deferred, &mut weights.synapses);
             let (trace, learn_in) = d.for_learning(&state.g, act_prev, self.kappa);

@@ -18,7 +18,10 @@ pub(crate) fn accumulated(solid: f32, r_pos: f32, g: f32) -> f32 {
 /// `act_prev` lists the non-zero entries of `g_prev` (the others add nothing). The
 /// active features go eight at a time ([`accumulate_lanes`]), so that eq. 23's
 /// exponential runs as one vector ([`exp::exp_neg`]) instead of eight calls.
-/// Returns whether any entry may have changed (all of them at features of `act_prev`).
+///
+/// The features whose M took a new value go to `moved` (as long as `modulation`);
+/// returns how many. Past eq. 23's floor R̄ still grows but M stays, so in a long
+/// run few do, and the packed layout's copy of M in its order moves only those.
 #[inline(always)]
 pub(crate) fn accumulate(
     solid: &mut [f32],
@@ -27,31 +30,36 @@ pub(crate) fn accumulate(
     act_prev: &[u32],
     r_internal: f32,
     accum_rate: f32,
-) -> bool {
+    moved: &mut [u32],
+) -> usize {
     let r_pos = r_internal.max(0.0); // eq. 22
     if r_pos == 0.0 {
-        return false; // R̄ += 0·g changes nothing
+        return 0; // R̄ += 0·g changes nothing
     }
+    let mut n_moved = 0;
+    let mut record = |js: &[u32; LANES], new: [bool; LANES]| {
+        for (&j, new) in js.iter().zip(new) {
+            if let (true, Some(slot)) = (new, moved.get_mut(n_moved)) {
+                *slot = j;
+                n_moved += 1;
+            }
+        }
+    };
     let (lanes, tail) = act_prev.as_chunks::<LANES>();
     for js in lanes {
-        accumulate_lanes(solid, modulation, g_prev, js, LANES, r_pos, accum_rate);
+        let new = accumulate_lanes(solid, modulation, g_prev, js, LANES, r_pos, accum_rate);
+        record(js, new);
     }
     // The last few in one more vector, its spare lanes repeating a real feature that
     // they leave alone.
     if let Some(&first) = tail.first() {
         let mut js = [first; LANES];
         js[..tail.len()].copy_from_slice(tail);
-        accumulate_lanes(
-            solid,
-            modulation,
-            g_prev,
-            &js,
-            tail.len(),
-            r_pos,
-            accum_rate,
-        );
+        let n = tail.len();
+        let new = accumulate_lanes(solid, modulation, g_prev, &js, n, r_pos, accum_rate);
+        record(&js, new);
     }
-    true
+    n_moved
 }
 
 /// Active features taken together by [`accumulate`].
@@ -60,7 +68,7 @@ const LANES: usize = 8;
 /// [`accumulate`] for the active features `js[..n]`, all distinct: eq. 21-22 for
 /// each, then eq. 23 for all eight lanes at once where any R̄ changed and is not past
 /// the floor (the same values as [`plasticity`], lane by lane; tested). The lanes
-/// from `n` on change nothing.
+/// from `n` on change nothing. Returns which lanes' M took a new value.
 #[inline(always)]
 fn accumulate_lanes(
     solid: &mut [f32],
@@ -70,7 +78,7 @@ fn accumulate_lanes(
     n: usize,
     r_pos: f32,
     accum_rate: f32,
-) {
+) -> [bool; LANES] {
     let (mut x, mut changed) = ([0.0f32; LANES], [false; LANES]);
     let lanes = js.iter().zip(&mut x).zip(&mut changed).enumerate();
     for (l, ((&j, x), changed)) in lanes {
@@ -90,11 +98,14 @@ fn accumulate_lanes(
         true => plasticity_lanes(&x),
         false => [MIN_PLASTICITY; LANES],
     };
-    for ((&j, &m), &changed) in js.iter().zip(&m).zip(&changed) {
+    let mut new = [false; LANES];
+    for (((&j, &m), &changed), new) in js.iter().zip(&m).zip(&changed).zip(&mut new) {
         if changed {
-            modulation[j as usize] = m;
+            let before = core::mem::replace(&mut modulation[j as usize], m);
+            *new = before.to_bits() != m.to_bits();
         }
     }
+    new
 }
 
 /// Eq. 23 with the floor ([`plasticity`]'s values) for eight exponents `x = accum_rate·R̄`
@@ -153,9 +164,11 @@ mod tests {
     fn only_positive_internal_reinforcement_solidifies() {
         let mut s = [0.0, 1.0];
         let mut m = [1.0, plasticity(1.0, 0.05)];
-        assert!(!accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05));
-        assert_eq!(s, [0.0, 1.0]);
-        assert!(accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05));
+        let mut moved = [9; 2];
+        let n = accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], -0.3, 0.05, &mut moved);
+        assert_eq!((s, n), ([0.0, 1.0], 0));
+        let n = accumulate(&mut s, &mut m, &[0.5, 0.0], &[0], 0.4, 0.05, &mut moved);
+        assert_eq!((n, moved[0]), (1, 0));
         assert_eq!(s, [0.2, 1.0]);
         assert_eq!(m[0], libm::expf(-0.05 * 0.2));
         assert_eq!(m[1], libm::expf(-0.05));
@@ -177,14 +190,23 @@ mod tests {
         let g = [0.5, 1.0, 0.0, 0.25, 1e-3, 0.0, 0.7, 0.1, 0.9, 1.0, 0.0];
         let act: alloc::vec::Vec<u32> = (0..11).filter(|&j| g[j as usize] != 0.0).collect();
         for rate in [0.05, 1.0, 1000.0] {
-            let (mut s8, mut m8) = (solid0, [1.0; 11]);
-            accumulate(&mut s8, &mut m8, &g, &act, 0.7, rate);
-            let (mut s1, mut m1) = (solid0, [1.0; 11]);
+            // M as eq. 23 has it, so that only a new value counts as moved.
+            let m0 = solid0.map(|r| plasticity(r, rate));
+            let (mut s8, mut m8, mut moved8) = (solid0, m0, [0; 11]);
+            let n8 = accumulate(&mut s8, &mut m8, &g, &act, 0.7, rate, &mut moved8);
+            let (mut s1, mut m1, mut moved1) = (solid0, m0, alloc::vec::Vec::new());
             for &j in &act {
-                accumulate(&mut s1, &mut m1, &g, &[j], 0.7, rate);
+                let mut one = [0];
+                let n = accumulate(&mut s1, &mut m1, &g, &[j], 0.7, rate, &mut one);
+                moved1.extend_from_slice(&one[..n]);
             }
             assert_eq!(s8, s1);
             assert_eq!(m8.map(f32::to_bits), m1.map(f32::to_bits), "rate {rate}");
+            // Moved: exactly the features whose M took a new value.
+            let differ =
+                (0..11u32).filter(|&j| m8[j as usize].to_bits() != m0[j as usize].to_bits());
+            assert_eq!(&moved8[..n8], &differ.collect::<alloc::vec::Vec<_>>()[..]);
+            assert_eq!(&moved8[..n8], &moved1[..], "rate {rate}");
         }
         // The short cut returns what eq. 23 with the floor gives.
         for x in [69.0f32, 69.5, 70.0, 70.001, 80.0, 87.5, 104.0] {

@@ -88,8 +88,9 @@ fn fast_learn(
 
 /// Z, G and M in the packed layout's order (`order`), between the passes and the
 /// step's arrays by feature. M is kept across steps (`m_current`, from the first
-/// [`Synapses::learn`] on): it changes only at the previous step's active features
-/// (eq. 21-23), so only those are moved; G is moved from its non-zero entries alone.
+/// [`Synapses::learn`] on): a step changes it only at some of the previous step's
+/// active features (eq. 21-23), and only those are moved; G is moved from its non-zero
+/// entries alone.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ByPosition {
     z: Vec<f32>,
