@@ -79,14 +79,13 @@ impl FeatureOrder {
     /// `by_position` only at the features `changed`: only those are moved.
     #[inline(always)]
     pub(crate) fn gather_at(&self, by_feature: &[f32], changed: &[u32], by_position: &mut [f32]) {
+        let features = by_feature.len().min(self.by_feature.len()).checked_sub(1);
+        let (Some(last_j), Some(last_p)) = (features, by_position.len().checked_sub(1)) else {
+            return;
+        };
         for &j in changed {
-            let j = j as usize;
-            let p = self.by_feature.get(j).map(|&p| p as usize);
-            if let (Some(&v), Some(dst)) =
-                (by_feature.get(j), p.and_then(|p| by_position.get_mut(p)))
-            {
-                *dst = v;
-            }
+            let j = within(j, last_j);
+            by_position[within(self.by_feature[j], last_p)] = by_feature[j];
         }
     }
 

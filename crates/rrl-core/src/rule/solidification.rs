@@ -37,18 +37,10 @@ pub(crate) fn accumulate(
         return 0; // R̄ += 0·g changes nothing
     }
     let mut n_moved = 0;
-    let mut record = |js: &[u32; LANES], new: [bool; LANES]| {
-        for (&j, new) in js.iter().zip(new) {
-            if let (true, Some(slot)) = (new, moved.get_mut(n_moved)) {
-                *slot = j;
-                n_moved += 1;
-            }
-        }
-    };
     let (lanes, tail) = act_prev.as_chunks::<LANES>();
     for js in lanes {
         let new = accumulate_lanes(solid, modulation, g_prev, js, LANES, r_pos, accum_rate);
-        record(js, new);
+        record(js, new, moved, &mut n_moved);
     }
     // The last few in one more vector, its spare lanes repeating a real feature that
     // they leave alone.
@@ -57,9 +49,20 @@ pub(crate) fn accumulate(
         js[..tail.len()].copy_from_slice(tail);
         let n = tail.len();
         let new = accumulate_lanes(solid, modulation, g_prev, &js, n, r_pos, accum_rate);
-        record(&js, new);
+        record(&js, new, moved, &mut n_moved);
     }
     n_moved
+}
+
+/// Appends to `moved[..*n]` the features of `js` whose lane is `new`.
+#[inline(always)]
+fn record(js: &[u32; LANES], new: [bool; LANES], moved: &mut [u32], n: &mut usize) {
+    for (&j, new) in js.iter().zip(new) {
+        if let (true, Some(slot)) = (new, moved.get_mut(*n)) {
+            *slot = j;
+            *n += 1;
+        }
+    }
 }
 
 /// Active features taken together by [`accumulate`].
