@@ -76,16 +76,18 @@ impl FeatureOrder {
     }
 
     /// [`FeatureOrder::gather`] of an array that has changed since the last gather into
-    /// `by_position` only at the features `changed`: only those are moved.
+    /// `by_position` only at the features `changed`: only those are moved. Checked
+    /// indexing, on purpose: with the clamps of the full moves, LLVM's AVX-512 version
+    /// of this loop took 3.2% of a frozen step on a Zen 5 instead of 1.8-2.0% (`perf`).
     #[inline(always)]
     pub(crate) fn gather_at(&self, by_feature: &[f32], changed: &[u32], by_position: &mut [f32]) {
-        let features = by_feature.len().min(self.by_feature.len()).checked_sub(1);
-        let (Some(last_j), Some(last_p)) = (features, by_position.len().checked_sub(1)) else {
-            return;
-        };
         for &j in changed {
-            let j = within(j, last_j);
-            by_position[within(self.by_feature[j], last_p)] = by_feature[j];
+            let j = j as usize;
+            let p = self.by_feature.get(j).map(|&p| p as usize);
+            let dst = p.and_then(|p| by_position.get_mut(p));
+            if let (Some(&v), Some(dst)) = (by_feature.get(j), dst) {
+                *dst = v;
+            }
         }
     }
 
