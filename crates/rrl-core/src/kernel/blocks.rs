@@ -192,13 +192,10 @@ pub(crate) fn store(v: &mut [f32], b: usize, x: &[f32; BLOCK_FEATURES]) {
 #[inline(always)]
 pub(crate) fn load_n<const N: usize>(v: &[f32], b: usize) -> [f32; N] {
     let j0 = b * N;
-    let mut out = [0.0; N];
-    if let Some(full) = v.get(j0..j0 + N) {
-        out.copy_from_slice(full);
-    } else if let Some(part) = v.get(j0..) {
-        out[..part.len()].copy_from_slice(part);
+    match v.get(j0..j0 + N) {
+        Some(full) => core::array::from_fn(|l| full[l]),
+        None => core::array::from_fn(|l| v.get(j0 + l).copied().unwrap_or(0.0)),
     }
-    out
 }
 
 /// [`store`] for blocks of `N` features.
