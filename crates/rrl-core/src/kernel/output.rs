@@ -140,19 +140,27 @@ impl Output {
         }
     }
 
-    /// The votes for `K` actions (`K` = the rows of W'ᵀ): for each active j, the K
-    /// weights are read from the blocks of j's column, with one bounds check.
+    /// The votes for `K` actions (`K` = the rows of W'ᵀ): the active features are taken
+    /// block by block (`act` ascends), each block's K rows looked up once, and for each
+    /// active j the K weights read from them.
     #[inline(always)]
     fn votes_k<const K: usize>(&self, g: &[f32], act: &[u32], a: &mut [f32]) {
         let mut acc = [0.0f32; K];
-        for &j in act {
-            let j = j as usize;
-            let gj = g.get(j).copied().unwrap_or(0.0);
-            let Some(col) = self.w.column_blocks(j / BLOCK_FEATURES).first_chunk::<K>() else {
+        let mut rest = act;
+        for b in 0..self.w.nb() {
+            let end = (b + 1) * BLOCK_FEATURES;
+            let n = rest.iter().take_while(|&&j| (j as usize) < end).count();
+            let (here, after) = rest.split_at(n);
+            rest = after;
+            let Some(col) = self.w.column_blocks(b).first_chunk::<K>() else {
                 continue; // not reached: the column has K rows
             };
-            for (ak, blk) in acc.iter_mut().zip(col) {
-                *ak = accumulate(*ak, blk.0[j % BLOCK_FEATURES], gj); // eq. 4
+            for &j in here {
+                let j = j as usize;
+                let gj = g.get(j).copied().unwrap_or(0.0);
+                for (ak, blk) in acc.iter_mut().zip(col) {
+                    *ak = accumulate(*ak, blk.0[j % BLOCK_FEATURES], gj); // eq. 4
+                }
             }
         }
         a.copy_from_slice(&acc);

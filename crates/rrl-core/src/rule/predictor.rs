@@ -6,11 +6,21 @@ use super::projection::accumulate;
 
 /// B.7: `P(x) = G·W̄`, summed in feature order over the active features `act` (the
 /// non-zero entries of G; silent features add exactly nothing).
+///
+/// Every j of `act` is a feature (below both lengths) by construction, checked in debug
+/// builds: the `min` (one instruction, a no-op) lets the compiler drop both bounds
+/// checks and their branches from the chain.
 #[inline(always)]
 pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
+    let n = g.len().min(pred_w.len());
+    let (Some(last), g, w) = (n.checked_sub(1), &g[..n], &pred_w[..n]) else {
+        return 0.0;
+    };
     let mut p = 0.0f32;
     for &j in act {
-        p = accumulate(p, g[j as usize], pred_w[j as usize]);
+        debug_assert!((j as usize) < n);
+        let j = (j as usize).min(last);
+        p = accumulate(p, g[j], w[j]);
     }
     p
 }

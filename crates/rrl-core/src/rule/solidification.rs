@@ -82,10 +82,25 @@ fn accumulate_lanes(
     r_pos: f32,
     accum_rate: f32,
 ) -> [bool; LANES] {
+    // Every j is a feature, below all three lengths, by construction (checked in debug
+    // builds): the `min` (a no-op) lets the compiler drop the bounds checks below.
+    let len = solid.len().min(modulation.len()).min(g_prev.len());
+    let (Some(last), solid, modulation, g_prev) = (
+        len.checked_sub(1),
+        &mut solid[..len],
+        &mut modulation[..len],
+        &g_prev[..len],
+    ) else {
+        return [false; LANES];
+    };
+    let feature = |j: u32| {
+        debug_assert!((j as usize) < len);
+        (j as usize).min(last)
+    };
     let (mut x, mut changed) = ([0.0f32; LANES], [false; LANES]);
     let lanes = js.iter().zip(&mut x).zip(&mut changed).enumerate();
     for (l, ((&j, x), changed)) in lanes {
-        let j = j as usize;
+        let j = feature(j);
         let before = solid[j];
         let after = accumulated(before, r_pos, g_prev[j]);
         if l < n {
@@ -104,7 +119,7 @@ fn accumulate_lanes(
     let mut new = [false; LANES];
     for (((&j, &m), &changed), new) in js.iter().zip(&m).zip(&changed).zip(&mut new) {
         if changed {
-            let before = core::mem::replace(&mut modulation[j as usize], m);
+            let before = core::mem::replace(&mut modulation[feature(j)], m);
             *new = before.to_bits() != m.to_bits();
         }
     }
