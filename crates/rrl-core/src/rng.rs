@@ -81,8 +81,10 @@ impl NoiseRng {
         };
         let (pairs, last) = bits[start..].as_chunks_mut::<2>();
         for pair in pairs {
-            let x = self.inner.next_u64();
-            *pair = [(x >> 32) as u32, x as u32];
+            // [x >> 32, x as u32] (the order `next_u32` would give them), written from
+            // the halves of one rotated word, which LLVM stores as one 64-bit store.
+            let x = self.inner.next_u64().rotate_left(32);
+            *pair = [x as u32, (x >> 32) as u32];
         }
         if let [b] = last {
             *b = self.next_u32();

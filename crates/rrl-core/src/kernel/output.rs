@@ -149,7 +149,7 @@ impl Output {
         let mut rest = act;
         for b in 0..self.w.nb() {
             let end = (b + 1) * BLOCK_FEATURES;
-            let n = rest.iter().take_while(|&&j| (j as usize) < end).count();
+            let n = rest.partition_point(|&j| (j as usize) < end);
             let (here, after) = rest.split_at(n);
             rest = after;
             let Some(col) = self.w.column_blocks(b).first_chunk::<K>() else {
