@@ -9,7 +9,8 @@
 //! - `fresh`: `step/paper`'s, the recorded run replayed from a fresh network (at most
 //!   2000 steps);
 //! - `frozen`: `step/paper-frozen`'s, after `RRL_FROZEN_STEPS` (default 10^6) steps of
-//!   the recording.
+//!   the recording;
+//! - `forward`: `forward/paper`'s, `Network::act` alone on the `warm` network.
 //!
 //! `RRL_STEP_FEATURES` changes the field size (μ scaled as in `step.rs`).
 
@@ -38,6 +39,19 @@ fn measured(
     sum
 }
 
+/// The counted loop of the `forward` regime: `steps` calls of `act`.
+#[inline(never)]
+fn measured_act(net: &mut Network, xs: &[Vec<f32>], steps: usize) -> usize {
+    let mut sum = 0usize;
+    for t in 0..steps {
+        sum += net
+            .act(black_box(&xs[t % xs.len()]))
+            .expect("finite")
+            .action;
+    }
+    sum
+}
+
 fn main() {
     let steps: usize = std::env::args()
         .nth(1)
@@ -53,14 +67,17 @@ fn main() {
     }
     let regime = std::env::var("RRL_REGIME").unwrap_or_else(|_| "warm".into());
     let sum = match regime.as_str() {
-        "warm" => {
+        "warm" | "forward" => {
             let xs = inputs(cfg.n_inputs);
             let mut net = Network::new(cfg, 1).expect("valid config");
             let synthetic = |t: usize| Some(if t.is_multiple_of(7) { -1.0 } else { 0.8 });
             for t in 0..500usize {
                 net.step(&xs[t % xs.len()], synthetic(t)).expect("finite");
             }
-            measured(&mut net, &xs[..64], &synthetic, 1, steps)
+            match regime.as_str() {
+                "forward" => measured_act(&mut net, &xs[..64], steps),
+                _ => measured(&mut net, &xs[..64], &synthetic, 1, steps),
+            }
         }
         "fresh" | "frozen" => {
             let rec = recorded();
@@ -82,7 +99,7 @@ fn main() {
             }
             measured(&mut net, &rec.inputs, &first, warm, steps)
         }
-        other => panic!("RRL_REGIME={other}: expected warm, fresh or frozen"),
+        other => panic!("RRL_REGIME={other}: expected warm, fresh, frozen or forward"),
     };
     println!("{regime}: {steps} steps, action sum {sum}");
 }

@@ -21,7 +21,16 @@ pub(crate) fn power(x: f32, scale: f32) -> f32 {
 /// towards its own threshold).
 #[inline(always)]
 pub(crate) fn threshold(max_z: f32, z: f32, offset: f32) -> f32 {
-    max_z.max(z) - offset
+    larger(max_z, z) - offset
+}
+
+/// `max(m, z)` as a compare and select: `z` when it is greater, else `m` (both finite:
+/// Z is checked before A.1-A.2, and max_z is a state invariant). `f32::max` would also
+/// handle NaN, at two more instructions per vector, and leaves open which of +0 and -0
+/// it returns; this keeps `m` on a tie, so max_z changes only for a greater Z.
+#[inline(always)]
+fn larger(m: f32, z: f32) -> f32 {
+    if z > m { z } else { m }
 }
 
 /// A.1 for one unit, the paper's h_j: `F_j = 0` if `Z_j ≤ 0`, `F_j = Z_j` if
@@ -81,7 +90,7 @@ fn select(z: &[f32], max_z: &[f32], f: &mut [f32], offset: f32, pow: impl Fn(f32
 #[inline(always)]
 pub(crate) fn raise_threshold(max_z: &mut [f32], z: &[f32]) {
     for (mz, &zj) in max_z.iter_mut().zip(z) {
-        *mz = mz.max(zj);
+        *mz = larger(*mz, zj);
     }
 }
 

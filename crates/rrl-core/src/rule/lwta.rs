@@ -78,9 +78,11 @@ const LANES: usize = 64;
 /// `max(a, b)` for finite inputs, as one compare-and-select (`f32::max` also handles
 /// NaN, which costs extra instructions; no NaN reaches the competition). Which of two
 /// equal values (0 and -0) it returns does not matter: eq. 2-3 only compare the result.
+/// Written `a > b` so that `b` is the second operand of x86's `maxps`, which may then
+/// be read from memory in the same instruction.
 #[inline(always)]
 fn larger(a: f32, b: f32) -> f32 {
-    if b > a { b } else { a }
+    if a > b { a } else { b }
 }
 
 #[inline(always)]
