@@ -13,7 +13,8 @@ Results go to ``benches/results/numpy_step.json``. ``--fresh`` (which prints its
 table and the raw seconds, and writes no file) measures the regime of
 the paper's runs instead: 3000 steps from a freshly made network (no warm-up), numpy
 and rrl alike, at the paper's size and at 1,000 features, and prints rrl's speed-up
-over numpy for each (the kernel is the one ``RRL_KERNEL`` names, else the widest).
+over numpy for each (the kernel is the one ``RRL_KERNEL`` names, else the widest), and
+what the timing loop costs by itself (a step that does nothing).
 """
 
 from __future__ import annotations
@@ -134,9 +135,11 @@ def fresh(steps: int = 3000, rounds: int = 5) -> None:
     print("| features | numpy µs/step | rrl µs/step | rrl min | speed-up (medians) |")
     print("|---|---|---|---|---|")
     out = {}
+    loop = []
     for n_feat in (250, 1000):
         ours, theirs = [], []
         for r in range(rounds):
+            loop.append(time_fresh(nothing, xs))
             mu = 0.01 * 250 / n_feat
             net = rrl.Network(seed=r, n_features=n_feat, mu=mu)
             ours.append(time_fresh(net.step, xs))
@@ -145,7 +148,15 @@ def fresh(steps: int = 3000, rounds: int = 5) -> None:
         cells = f"{b * 1e6:.1f} | {a * 1e6:.2f} | {min(ours) * 1e6:.2f} | {b / a:.0f}x"
         print(f"| {n_feat} | {cells} |")
         out[n_feat] = {"rrl": ours, "numpy": theirs}
+    # What the loop costs by itself: a step that is a Python function doing nothing.
+    print(f"the timing loop alone: {statistics.median(loop) * 1e6:.2f} µs per step")
+    out["loop"] = loop
     print(json.dumps(out))
+
+
+def nothing(x: np.ndarray, reward: float) -> int:
+    """A step that does nothing: what ``time_fresh``'s loop costs by itself."""
+    return 0
 
 
 def main() -> None:

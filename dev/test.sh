@@ -39,8 +39,8 @@ step "Python: build and install the package"
 python3 -m pip install -q --disable-pip-version-check --root-user-action=ignore --force-reinstall --no-deps .
 
 step "Python: lints, types, stubs"
-ruff check python tests benches
-ruff format --check python tests benches
+ruff check python tests benches dev
+ruff format --check python tests benches dev
 python3 -m mypy
 python3 -m mypy.stubtest rrl._rrl
 

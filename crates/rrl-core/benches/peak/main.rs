@@ -20,7 +20,8 @@
 //!   eq. 24 and the column sum), 8 lanes (AVX2) or 4 (SSE2, the portable kernel),
 //!   over 22 × 256 pairs (W and e) or 256 × 6 (W' and e', two more operations for the
 //!   votes of eq. 4).
-//! - The clock, from a chain of dependent one-cycle integer adds, before and after.
+//! - The clock, from a chain of dependent one-cycle integer adds, before and after; and
+//!   the latency of an f32 add, what each term of an ordered sum (B.7, eq. 4) costs.
 //!
 //! BENCHMARKS.md ("What the ratios to numpy ask of this core") compares these floors
 //! with the time per step that a given speed-up over `benches/numpy_step.py` leaves.

@@ -22,6 +22,26 @@ fn clock_ghz() -> f64 {
     n as f64 / t0.elapsed().as_secs_f64() / 1e9
 }
 
+/// ns per f32 add in a chain of dependent adds (`addss`): the cost per term of an ordered
+/// sum (B.7, eq. 4), whose terms each wait for the last.
+fn chained_add_ns() -> f64 {
+    let n = 50_000_000u64;
+    let (mut acc, one) = (0.0f32, 1e-30f32);
+    let t0 = std::time::Instant::now();
+    for _ in 0..n / 8 {
+        // SAFETY: register arithmetic only.
+        unsafe {
+            core::arch::asm!(
+                "addss {0}, {1}", "addss {0}, {1}", "addss {0}, {1}", "addss {0}, {1}",
+                "addss {0}, {1}", "addss {0}, {1}", "addss {0}, {1}", "addss {0}, {1}",
+                inout(xmm_reg) acc, in(xmm_reg) one, options(nomem, nostack),
+            );
+        }
+    }
+    black_box(acc);
+    t0.elapsed().as_secs_f64() * 1e9 / n as f64
+}
+
 /// One 8-lane half-row of the packed AVX2 layout: W, e, the input indices and the
 /// inputs eq. 1 looked up last step.
 #[repr(C, align(32))]
@@ -261,7 +281,10 @@ fn passes(n_feat: usize, wide: bool) -> (f64, f64, f64) {
 /// The table: the clock, then each kernel's floors at 250 and 1,000 features; the
 /// last column is the faster layout of W and e plus W' and e'.
 pub(super) fn report() {
-    println!("clock (dependent adds): {:.2} GHz", clock_ghz());
+    let ghz = clock_ghz();
+    println!("clock (dependent adds): {ghz:.2} GHz");
+    let add = chained_add_ns();
+    println!("dependent f32 add: {add:.3} ns ({:.1} cycles)", add * ghz);
     println!("| kernel | features | half-rows | packed W, e | dense W, e | W', e' | both |");
     println!("|---|---|---|---|---|---|---|");
     let avx2 = is_x86_feature_detected!("avx2");
