@@ -253,6 +253,15 @@ fn odd_sizes_and_wide_windows_match_the_literal_spec() {
     run_side_by_side(c, 11, 300);
 }
 
+#[test]
+fn a_field_of_three_blocks_and_eight_actions_matches_the_literal_spec() {
+    // 130 features: two whole blocks of 64 and a partial one, which eq. 4's votes walk
+    // block by block; 8 actions, the widest register-held votes.
+    let mut c = NetworkConfig::with_sizes(22, 130, 8);
+    c.p_out = 0.6;
+    run_side_by_side(c, 12, 300);
+}
+
 fn cfg(ni: usize, nf: usize, na: usize) -> NetworkConfig {
     NetworkConfig::with_sizes(ni, nf, na)
 }
