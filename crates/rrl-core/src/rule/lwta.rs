@@ -195,7 +195,8 @@ pub(crate) fn active(g: &[f32], out: &mut [u32]) -> usize {
             mask |= u8::from(x != 0.0) << l;
         }
         let base = (b * 8) as u32;
-        let wide: [u32; 8] = SET_BITS[usize::from(mask)].map(|i| base + u32::from(i));
+        let set = &SET_BITS[usize::from(mask)];
+        let wide: [u32; 8] = core::array::from_fn(|l| base + u32::from(set[l]));
         // n ≤ 8b, so n + 8 ≤ g.len() ≤ out.len().
         if let Some(dst) = out.get_mut(n..n + 8) {
             dst.copy_from_slice(&wide);
