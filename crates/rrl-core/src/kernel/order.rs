@@ -21,6 +21,7 @@
 
 use alloc::vec::Vec;
 
+use crate::rule::within;
 use crate::{Error, memory};
 
 /// Position `p` of the packed layout holds feature `by_position[p]`; feature `j` is at
@@ -127,14 +128,6 @@ impl FeatureOrder {
             *dst = by_position[within(p, last)];
         }
     }
-}
-
-/// `j`, which is at most `last` by construction (the slices hold every feature, checked
-/// in debug builds): the `min` (one instruction, and a no-op) lets the compiler drop the
-/// bounds check and its branch from the loops above.
-#[inline(always)]
-fn within(j: u32, last: usize) -> usize {
-    (j as usize).min(last)
 }
 
 /// The fan-in b_j of each feature of `mask` (`[n_in, n_feat]`, row-major).

@@ -22,3 +22,13 @@ pub(crate) mod lwta;
 pub(crate) mod predictor;
 pub(crate) mod projection;
 pub(crate) mod solidification;
+
+/// Feature `j` as an index below `last + 1`: `j` is one by construction (an entry of an
+/// active list or a permutation, checked in debug builds), and the `min` (one
+/// instruction, a no-op) lets the compiler drop the bounds checks and their branches
+/// from the loops that index with it.
+#[inline(always)]
+pub(crate) fn within(j: u32, last: usize) -> usize {
+    debug_assert!(j as usize <= last, "feature {j} beyond {last}");
+    (j as usize).min(last)
+}

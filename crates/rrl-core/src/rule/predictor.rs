@@ -3,13 +3,11 @@
 
 use super::eligibility::flush;
 use super::projection::accumulate;
+use super::within;
 
 /// B.7: `P(x) = G·W̄`, summed in feature order over the active features `act` (the
 /// non-zero entries of G; silent features add exactly nothing).
-///
-/// Every j of `act` is a feature (below both lengths) by construction, checked in debug
-/// builds: the `min` (one instruction, a no-op) lets the compiler drop both bounds
-/// checks and their branches from the chain.
+/// Indexed through [`super::within`], which drops the bounds checks from the chain.
 #[inline(always)]
 pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
     let n = g.len().min(pred_w.len());
@@ -18,8 +16,7 @@ pub(crate) fn predict(g: &[f32], pred_w: &[f32], act: &[u32]) -> f32 {
     };
     let mut p = 0.0f32;
     for &j in act {
-        debug_assert!((j as usize) < n);
-        let j = (j as usize).min(last);
+        let j = within(j, last);
         p = accumulate(p, g[j], w[j]);
     }
     p

@@ -2,7 +2,7 @@
 //! reinforcement lose plasticity, so what they learned is not overwritten
 //! (MODEL.md §1.2 step 7.3).
 
-use super::exp;
+use super::{exp, within};
 
 /// Eq. 21-22 for one feature: `R̄_j ← R̄_j + max(R', 0)·g_j`, with `r_pos = max(R', 0)`
 /// (eq. 22's thresh) and `g` the previous step's G_j.
@@ -82,8 +82,7 @@ fn accumulate_lanes(
     r_pos: f32,
     accum_rate: f32,
 ) -> [bool; LANES] {
-    // Every j is a feature, below all three lengths, by construction (checked in debug
-    // builds): the `min` (a no-op) lets the compiler drop the bounds checks below.
+    // Indexed through `within` (a feature by construction), below all three lengths.
     let len = solid.len().min(modulation.len()).min(g_prev.len());
     let (Some(last), solid, modulation, g_prev) = (
         len.checked_sub(1),
@@ -93,14 +92,10 @@ fn accumulate_lanes(
     ) else {
         return [false; LANES];
     };
-    let feature = |j: u32| {
-        debug_assert!((j as usize) < len);
-        (j as usize).min(last)
-    };
     let (mut x, mut changed) = ([0.0f32; LANES], [false; LANES]);
     let lanes = js.iter().zip(&mut x).zip(&mut changed).enumerate();
     for (l, ((&j, x), changed)) in lanes {
-        let j = feature(j);
+        let j = within(j, last);
         let before = solid[j];
         let after = accumulated(before, r_pos, g_prev[j]);
         if l < n {
@@ -119,7 +114,7 @@ fn accumulate_lanes(
     let mut new = [false; LANES];
     for (((&j, &m), &changed), new) in js.iter().zip(&m).zip(&changed).zip(&mut new) {
         if changed {
-            let before = core::mem::replace(&mut modulation[feature(j)], m);
+            let before = core::mem::replace(&mut modulation[within(j, last)], m);
             *new = before.to_bits() != m.to_bits();
         }
     }
